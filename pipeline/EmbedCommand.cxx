@@ -360,8 +360,8 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
       ufu[i].mesh.points.begin());
   }
   reportProgress(progress, 0.5, "collision model of the body");
-  // The body: rigid for now, in the slot of the FFD lattice; its collision model may need the gaps
-  // between arms and trunk or between the thighs closed.
+  // The body: rigid for now, in the slot of the FFD lattice. Its collision model usually needs the
+  // gap between the thighs closed (makeCollisionModel does that when the hull crosses itself).
   SceneComponent bodyComponent = makeVisualComponent("body", bodyMesh);
   try
   {
@@ -519,6 +519,8 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     { "body",
       { { "visual_triangles", bodyComponent.visual.triangles.size() },
         { "collision_triangles", bodyComponent.collision.triangles.size() },
+        { "collision_extra_volume_fraction", bodyCollisionReport.extraVolumeFraction() },
+        { "collision_gaps_closed_mm", bodyCollisionReport.gapClosingRadius },
         { "behaviour", "rigid for now; the FFD lattice of the deformation stage goes here" } } },
     { "skeleton",
       { { "visual_triangles",

@@ -1,5 +1,7 @@
 #include "CollisionModel.h"
 
+#include "MeshVoxelization.h"
+
 #include "Box3.h"
 #include "ProgressiveHull.h"
 #include "TriangleMeshDistance.h"
@@ -43,6 +45,11 @@ void checkInput(const TriangleMesh& visual, const CollisionModelOptions& o, Mesh
   {
     throw std::invalid_argument(
       where + "sampleSpacing must be 0 (automatic) or a positive length.");
+  }
+  if (std::isnan(o.gapClosing) || std::isinf(o.gapClosing))
+  {
+    throw std::invalid_argument(where + "gapClosing must be a finite length (0: never, negative: "
+                                        "automatic).");
   }
   if (o.maxRepairPasses < 1 || o.maxSamples < 1)
   {
@@ -264,9 +271,9 @@ bool segmentCrossesTriangle(const Eigen::Vector3d& p,
          n.dot((a - c).cross(x - c)) > 0;
 }
 
-/// Pairs of triangles without a common corner where an edge of one passes through the other,
-/// found through a grid of cells the size of the mean edge.
-std::size_t countSelfIntersections(const TriangleMesh& m)
+} // namespace
+
+std::vector<std::pair<int, int>> selfIntersectingTriangles(const TriangleMesh& m)
 {
   Box3 bounds;
   for (const auto& p : m.points)
@@ -332,16 +339,27 @@ std::size_t countSelfIntersections(const TriangleMesh& m)
     }
     return false;
   };
-  std::size_t count = 0;
+  std::vector<std::pair<int, int>> crossing;
   for (const auto& [x, y] : pairs)
   {
     const auto &s = m.triangles[x], &t = m.triangles[y];
     const bool shareCorner =
       std::any_of(s.begin(), s.end(), [&](int k) { return k == t[0] || k == t[1] || k == t[2]; });
-    count += !shareCorner && (edgeThrough(s, t) || edgeThrough(t, s)) ? 1 : 0;
+    if (!shareCorner && (edgeThrough(s, t) || edgeThrough(t, s)))
+    {
+      crossing.emplace_back(x, y);
+    }
   }
-  return count;
+  return crossing;
 }
+
+std::size_t countSelfIntersections(const TriangleMesh& m)
+{
+  return selfIntersectingTriangles(m).size();
+}
+
+namespace
+{
 
 /// Pushes collision vertices out until every sample is at least `margin` inside; returns the
 /// number of passes and leaves the final signed distances of all samples in `s`.
@@ -472,10 +490,24 @@ TriangleMesh makeCollisionModel(const TriangleMesh& input,
   reportProgress(options.progress, 0.0, "decimating");
   auto decimating = [&](double f, const std::string& step)
   { reportProgress(options.progress, 0.6 * f, step); };
-  TriangleMesh collision = visual.triangles.size() > options.maxTriangles
-                             ? progressiveHull(visual, options.maxTriangles, decimating)
-                             : visual;
-
+  auto hullOf = [&](const TriangleMesh& m)
+  {
+    return m.triangles.size() > options.maxTriangles
+      ? progressiveHull(m, options.maxTriangles, decimating)
+      : m;
+  };
+  auto closed = [&](double radius)
+  {
+    reportProgress(options.progress, 0.0, "closing gaps of " + std::to_string(static_cast<int>(radius)) + " mm");
+    GapClosingOptions g;
+    g.radius = radius;
+    g.spacing = radius / 3;
+    // The closing is decided at voxel centres: a convex corner of the visual surface can be up to
+    // a voxel diagonal from the nearest centre inside. Offset by the margin and that diagonal it
+    // encloses the visual surface already, so the repair has (almost) nothing left to push.
+    g.offset = options.margin + Sqrt3 * g.spacing;
+    return closeGaps(visual, g);
+  };
   reportProgress(options.progress, 0.6, "sampling");
   std::vector<char> used(visual.points.size(), 0);
   for (const auto& t : visual.triangles)
@@ -485,8 +517,55 @@ TriangleMesh makeCollisionModel(const TriangleMesh& input,
   const double h = chooseSpacing(visual, used, props, options);
   const std::vector<Eigen::Vector3d> samples = sampleSurface(visual, used, h);
 
+  // The closing radii to try in turn (0: the visual mesh as it is). Automatic: the visual mesh
+  // first; the gaps closed when its hull crosses itself or its repair stalls.
+  std::vector<double> radii = { options.gapClosing };
+  if (options.gapClosing < 0)
+  {
+    radii = { 0.0, 8.0, 16.0 };
+  }
+  TriangleMesh collision;
+  long long hullCrossings = -1;
+  double closingRadius = 0;
   SampleState state;
-  const int passes = enclose(collision, samples, options, state);
+  int passes = 0;
+  for (std::size_t attempt = 0; attempt < radii.size(); ++attempt)
+  {
+    const bool last = attempt + 1 == radii.size();
+    closingRadius = radii[attempt];
+    if (closingRadius > 0)
+    {
+      // A contoured grid surface has slivers and zero-area triangles whose normals the repair
+      // cannot push along: it is always decimated, at least to half its size.
+      const TriangleMesh closing = closed(closingRadius);
+      collision = progressiveHull(
+        closing, std::min(options.maxTriangles, closing.triangles.size() / 2), decimating);
+    }
+    else
+    {
+      collision = hullOf(visual);
+    }
+    if (closingRadius == 0)
+    {
+      hullCrossings = static_cast<long long>(countSelfIntersections(collision));
+      if (hullCrossings > 0 && !last)
+      {
+        continue;
+      }
+    }
+    try
+    {
+      passes = enclose(collision, samples, options, state);
+      break;
+    }
+    catch (const std::runtime_error&)
+    {
+      if (last)
+      {
+        throw;
+      }
+    }
+  }
 
   if (report)
   {
@@ -497,6 +576,8 @@ TriangleMesh makeCollisionModel(const TriangleMesh& input,
     report->sampleSpacing = h;
     report->surfaceEnclosed = options.margin > 0 && h <= Sqrt3 * options.margin;
     report->repairPasses = passes;
+    report->hullCrossings = hullCrossings;
+    report->gapClosingRadius = closingRadius;
     report->maxSampleDistance = *std::max_element(state.distance.begin(), state.distance.end());
     report->maxExcess = maxExcess(collision, visual);
     report->selfIntersections = countSelfIntersections(collision);

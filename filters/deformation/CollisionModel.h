@@ -19,17 +19,23 @@
 // h = sqrt(3) * margin puts the WHOLE visual surface inside, not only the samples
 // (CollisionModelReport::surfaceEnclosed).
 //
-// @warning Where two parts of the visual surface are closer together than about twice the margin
-// (touching limbs, a narrow cleft, a thin shell) their collision surfaces cannot both keep the
-// margin without crossing: the signed distance loses its sign there and the repair stalls. That
-// is reported as an error (with the number of crossings) rather than returned; a smaller margin
-// or more triangles may help. Filling such gaps (an offset surface first) is not done yet.
+// Where two parts of the visual surface are closer together than the simplification error
+// (touching thighs, an arm against the trunk, a narrow cleft), their coarse sheets cross: the
+// signed distance loses its sign there and the repair would stall. When the hull crosses itself
+// or the repair stalls, the gaps are therefore first filled by a morphological closing of the solid (closeGaps, 8 mm,
+// then 16 mm), and that closed surface is decimated instead; the repair still measures against
+// the original visual samples.
+//
+// @warning Where crossings remain (a thin shell), the repair stalls: that is reported as an error
+// (with the number of crossings) rather than returned.
 #pragma once
 
 #include "Progress.h"
 #include "TriangleMesh.h"
 
 #include <cstddef>
+#include <utility>
+#include <vector>
 
 namespace gravida
 {
@@ -44,6 +50,14 @@ struct CollisionModelOptions
   double sampleSpacing = 0;
   std::size_t maxSamples = 4000000;
   int maxRepairPasses = 100;
+  /// mm: clefts and gaps of the visual surface narrower than twice this are filled before the
+  /// decimation (the morphological closing of closeGaps, MeshVoxelization.h), so that touching
+  /// thighs or an arm against the trunk do not give crossing collision sheets. 0: never; > 0:
+  /// always; negative (the default): only when the progressive hull of the visual mesh crosses
+  /// itself or its repair stalls, with 8 mm and then 16 mm. The closed surface is offset by the
+  /// margin and the voxel diagonal of the closing's grid (step radius / 3), so that it already
+  /// encloses.
+  double gapClosing = -1;
   ProgressCallback progress;
 };
 
@@ -55,6 +69,10 @@ struct CollisionModelReport
   double sampleSpacing = 0;     ///< mm, the step h actually used
   bool surfaceEnclosed = false; ///< h <= sqrt(3) * margin: every visual point is inside
   int repairPasses = 0;
+  /// Crossing triangle pairs of the progressive hull of the visual mesh itself (before any gap
+  /// closing and repair); -1 when the gaps were closed without looking (gapClosing > 0).
+  long long hullCrossings = -1;
+  double gapClosingRadius = 0; ///< mm; 0 when no gap was closed
   /// mm: largest signed distance of a visual sample to the collision surface (<= -margin).
   double maxSampleDistance = 0;
   /// mm: how far the collision surface stands outside the visual surface at most (sampled on the
@@ -80,5 +98,10 @@ struct CollisionModelReport
 TriangleMesh makeCollisionModel(const TriangleMesh& visual,
   const CollisionModelOptions& options = {},
   CollisionModelReport* report = nullptr);
+
+/// Pairs of triangles (indices, first < second) without a common corner where an edge of one
+/// passes through the other, found through a grid of cells the size of the mean edge.
+std::vector<std::pair<int, int>> selfIntersectingTriangles(const TriangleMesh& mesh);
+std::size_t countSelfIntersections(const TriangleMesh& mesh);
 
 } // namespace gravida

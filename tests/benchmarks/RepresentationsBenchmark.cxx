@@ -1,8 +1,10 @@
 // Collision models of analytic shapes: size, enclosure, looseness and time. Not a test: prints a
-// table (docs/representations.md quotes it). Run:
+// table (docs/representations.md quotes it), the built-in woman body last. Run:
 //   build/tests/benchmarks/gravida_representations_benchmark [--max-triangles N] [--margin MM]
+//     [--no-body]
 #include "AnalyticMeshes.h"
 #include "CollisionModel.h"
+#include "WomanBody.h"
 
 #include <chrono>
 #include <cmath>
@@ -18,6 +20,11 @@ using namespace gravida;
 int main(int argc, char** argv)
 {
   CollisionModelOptions o;
+  bool body = true;
+  for (int i = 1; i < argc; ++i)
+  {
+    body = body && std::strcmp(argv[i], "--no-body") != 0;
+  }
   for (int i = 1; i + 1 < argc; i += 2)
   {
     if (!std::strcmp(argv[i], "--max-triangles"))
@@ -35,7 +42,7 @@ int main(int argc, char** argv)
     std::function<TriangleMesh()> make;
   };
   // Sizes of a utero-fetal unit (radius 100 mm) and of its finer and coarser meshes.
-  const std::vector<Shape> shapes = {
+  std::vector<Shape> shapes = {
     { "sphere R100, 10k", [] { return testing::uvSphere(100, 50, 100); } },
     { "sphere R100, 100k", [] { return testing::uvSphere(100, 158, 316); } },
     { "sphere R100, 500k", [] { return testing::uvSphere(100, 354, 708); } },
@@ -44,10 +51,15 @@ int main(int argc, char** argv)
     { "two spheres R60 d40", [] { return testing::twoSpheres(60, 40, 1.0); } },
     { "L prism 80x80x60, 20", [] { return testing::lPrism(80, 60); } },
   };
+  if (body)
+  {
+    // Touching thighs: its progressive hull crosses itself, so the gaps are closed first.
+    shapes.push_back({ "woman body (4 mm grid)", [] { return WomanBody().mesh().mesh; } });
+  }
   std::printf("maxTriangles %zu, margin %.2f mm\n\n", o.maxTriangles, o.margin);
   std::printf("| shape | visual tris | collision tris | samples | passes | seconds (decimation) | "
-              "max sample distance (mm) | max excess (mm) | extra volume %% |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+              "max sample distance (mm) | max excess (mm) | extra volume %% | hull crossings | gaps closed (mm) |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const auto& s : shapes)
   {
     const TriangleMesh visual = s.make();
@@ -58,14 +70,14 @@ int main(int argc, char** argv)
     double decimation = 0;
     o.progress = [&](double, const std::string& step)
     {
-      if (step == "sampling" && decimation == 0)
+      if (step == "sampling" && decimation == 0) // decimation, with any gap closing
       {
         decimation = elapsed();
       }
     };
     makeCollisionModel(visual, o, &r);
     const double seconds = elapsed();
-    std::printf("| %s | %zu | %zu | %zu | %d | %.2f (%.2f) | %.3f | %.2f | %.2f |\n",
+    std::printf("| %s | %zu | %zu | %zu | %d | %.2f (%.2f) | %.3f | %.2f | %.2f | %lld | %.0f |\n",
       s.name.c_str(),
       r.visualTriangles,
       r.collisionTriangles,
@@ -75,7 +87,9 @@ int main(int argc, char** argv)
       decimation,
       r.maxSampleDistance,
       r.maxExcess,
-      100 * r.extraVolumeFraction());
+      100 * r.extraVolumeFraction(),
+      r.hullCrossings,
+      r.gapClosingRadius);
     std::fflush(stdout);
   }
   return 0;

@@ -1,6 +1,6 @@
 gravida_add_gtest(gravida_filters_tests
   SOURCES GrowthCurvesTest.cxx MeshPropertiesTest.cxx ImplicitShapesTest.cxx
-    ImplicitSurfaceMesherTest.cxx PointCloudIndexTest.cxx reconstruction/ReconstructionTest.cxx
+    ImplicitSurfaceMesherTest.cxx MeshVoxelizationTest.cxx PointCloudIndexTest.cxx reconstruction/ReconstructionTest.cxx
     reconstruction/PoissonSurfaceTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_filters_tests MODULES ${VTK_LIBRARIES})

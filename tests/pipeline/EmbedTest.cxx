@@ -6,6 +6,7 @@
 #include "MeshIO.h"
 #include "TestSupport.h"
 #include "TriangleMesh.h"
+#include "TriangleMeshDistance.h"
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -113,16 +114,12 @@ TEST(Embed, FirstTrimesterUnitSitsInTheBuiltInBody)
   EXPECT_GT(checks["skin_clearance_mm"].get<double>(), 3.0);
   // The phantom's landmarks are congruent with the 167 cm body's: a rigid fit leaves nothing.
   EXPECT_LT(report["registration"]["rms_mm"].get<double>(), 1e-6);
-  // Known limit: the built-in body's arms and thighs come too close to the trunk and each other for
-  // an enclosing collision model of 3000 triangles; that is the only warning allowed.
-  for (const auto& w : report["warnings"])
-  {
-    EXPECT_EQ(w.get<std::string>().rfind("no collision model for the body", 0), 0u) << w;
-  }
+  EXPECT_TRUE(report["warnings"].empty()) << report["warnings"];
   for (const char* f : { "body.vtp",
          "transform.tfm",
          "landmarks.mrk.json",
          "collision/ufu.vtp",
+         "collision/body.vtp",
          "ufu/uterine_wall.vtp",
          "ufu/fetal_body.vtp",
          "skeleton/sacrum.vtp" })
@@ -138,9 +135,24 @@ TEST(Embed, FirstTrimesterUnitSitsInTheBuiltInBody)
   const auto& ufuRep = report["representations"]["ufu"];
   EXPECT_LE(ufuRep["collision_triangles"].get<int>(), 3000);
   EXPECT_LE(report["representations"]["body"]["collision_triangles"].get<int>(), 3000);
-  // The UFU's collision model encloses every placed UFU vertex.
-  const TriangleMesh collision = readMesh(out / "collision" / "ufu.vtp");
-  EXPECT_TRUE(computeMeshProperties(collision).closed);
+  // Each collision model is closed and encloses every vertex of its visual model (the body's
+  // with the gap between the thighs closed).
+  for (const char* name : { "ufu", "body" })
+  {
+    const TriangleMesh collision = readMesh(out / "collision" / (std::string(name) + ".vtp"));
+    EXPECT_TRUE(computeMeshProperties(collision).closed) << name;
+    const TriangleMeshDistance distance(collision);
+    const TriangleMesh visual = std::string(name) == "body"
+      ? readMesh(out / "body.vtp")
+      : readMesh(out / "ufu" / "uterine_wall.vtp");
+    std::size_t outside = 0;
+    for (const auto& p : visual.points)
+    {
+      outside += distance.signedDistance(p) > -0.5 ? 1 : 0;
+    }
+    EXPECT_EQ(outside, 0u) << name << ": visual vertices less than the 0.5 mm margin inside";
+  }
+  EXPECT_GT(report["representations"]["body"]["collision_gaps_closed_mm"].get<double>(), 0);
 }
 
 TEST(Embed, PictureMatchesItsBaseline)

@@ -207,7 +207,8 @@ std::size_t crossingPairs(const TriangleMesh& m)
 double expectValidCollisionModel(const TriangleMesh& visual,
   const CollisionModelOptions& o,
   int randomPerTriangle = 2,
-  CollisionModelReport* reportOut = nullptr)
+  CollisionModelReport* reportOut = nullptr,
+  bool sameTopology = true)
 {
   CollisionModelReport report;
   const TriangleMesh c = makeCollisionModel(visual, o, &report);
@@ -217,8 +218,11 @@ double expectValidCollisionModel(const TriangleMesh& visual,
   EXPECT_TRUE(pc.manifold);
   EXPECT_TRUE(pc.consistentlyOriented);
   EXPECT_GT(pc.signedVolume, 0) << "outward oriented";
-  EXPECT_EQ(pc.components, pv.components);
-  EXPECT_EQ(pc.eulerCharacteristic, pv.eulerCharacteristic) << "same genus";
+  if (sameTopology)
+  {
+    EXPECT_EQ(pc.components, pv.components);
+    EXPECT_EQ(pc.eulerCharacteristic, pv.eulerCharacteristic) << "same genus";
+  }
   EXPECT_LE(c.triangles.size(), o.maxTriangles);
   EXPECT_EQ(crossingPairs(c), 0u) << "the collision surface crosses itself";
   EXPECT_EQ(report.selfIntersections, 0u);
@@ -296,7 +300,7 @@ TEST(CollisionModel, CoarseLShapeIsEnclosedAlongItsLargeTriangles)
   EXPECT_LT(extra, 2 * area * o.margin / (3 * a * a * h));
 }
 
-TEST(CollisionModel, PartsCloserThanTwiceTheMarginAreRefusedWithTheReason)
+TEST(CollisionModel, PartsCloserThanTwiceTheMarginHaveTheirGapClosed)
 {
   // Two boxes 0.4 mm apart with a 0.5 mm margin: each collision box would reach into the other.
   TriangleMesh visual = box({ 0, 0, 0 }, { 10, 10, 10 });
@@ -312,6 +316,7 @@ TEST(CollisionModel, PartsCloserThanTwiceTheMarginAreRefusedWithTheReason)
   visual.points.insert(visual.points.end(), second.points.begin(), second.points.end());
   CollisionModelOptions o;
   o.margin = 0.5;
+  o.gapClosing = 0; // as they are: refused with the reason
   try
   {
     makeCollisionModel(visual, o);
@@ -321,9 +326,17 @@ TEST(CollisionModel, PartsCloserThanTwiceTheMarginAreRefusedWithTheReason)
   {
     EXPECT_NE(std::string(e.what()).find("crosses itself"), std::string::npos) << e.what();
   }
-  // With room for the margin on both sides it is fine.
+  // Automatic: the repair stalls, so the gap is closed; one solid around both boxes.
+  o.gapClosing = -1;
+  CollisionModelReport report;
+  expectValidCollisionModel(visual, o, 50, &report, false);
+  EXPECT_EQ(report.gapClosingRadius, 8);
+  EXPECT_EQ(report.hullCrossings, 0); // 24 triangles: no decimation, the repair stalled
+  EXPECT_EQ(computeMeshProperties(makeCollisionModel(visual, o)).components, 1u);
+  // With room for the margin on both sides it is fine as it is.
   o.margin = 0.15;
-  EXPECT_LT(expectValidCollisionModel(visual, o, 50), 0.2);
+  EXPECT_LT(expectValidCollisionModel(visual, o, 50, &report), 0.2);
+  EXPECT_EQ(report.gapClosingRadius, 0);
 }
 
 TEST(CollisionModel, InwardOrientedInputGivesAnOutwardModel)
