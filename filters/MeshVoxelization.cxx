@@ -300,10 +300,13 @@ TriangleMesh closeGaps(const TriangleMesh& mesh, const GapClosingOptions& o)
   reportProgress(o.progress, 0.2, "dilating");
   const ImageVolume<float> toSolid = squaredDistanceTransform(solid);
   BinaryVolume outside(grid, 0);
-  const float r2 = static_cast<float>(r * r);
+  // Dilated by the radius and the offset, eroded by the radius only: what stays outside is a union
+  // of balls of the radius, so every gap left is at least twice the radius wide.
+  const double dilation = r + o.offset;
+  const float d2 = static_cast<float>(dilation * dilation);
   for (std::size_t i = 0; i < outside.data.size(); ++i)
   {
-    outside.data[i] = toSolid.data[i] > r2 ? 1 : 0;
+    outside.data[i] = toSolid.data[i] > d2 ? 1 : 0;
   }
   reportProgress(o.progress, 0.45, "eroding");
   const ImageVolume<float> toOutside = squaredDistanceTransform(outside);
@@ -312,23 +315,6 @@ TriangleMesh closeGaps(const TriangleMesh& mesh, const GapClosingOptions& o)
   for (std::size_t i = 0; i < field.data.size(); ++i)
   {
     field.data[i] = static_cast<float>(r - std::sqrt(static_cast<double>(toOutside.data[i])));
-  }
-  if (o.offset > 0)
-  {
-    // Outside the closing: the distance to it, less the offset; inside: the depth, more.
-    reportProgress(o.progress, 0.6, "offsetting");
-    BinaryVolume closing(grid, 0);
-    for (std::size_t i = 0; i < closing.data.size(); ++i)
-    {
-      closing.data[i] = field.data[i] < 0 ? 1 : 0;
-    }
-    const ImageVolume<float> toClosing = squaredDistanceTransform(closing);
-    for (std::size_t i = 0; i < field.data.size(); ++i)
-    {
-      field.data[i] = closing.data[i]
-        ? static_cast<float>(field.data[i] - o.offset)
-        : static_cast<float>(std::sqrt(static_cast<double>(toClosing.data[i])) - o.offset);
-    }
   }
   auto value = [&](const Eigen::Vector3d& x)
   {

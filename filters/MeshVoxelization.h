@@ -34,14 +34,15 @@ struct GapClosingOptions
 {
   double radius = 8;  ///< mm: gaps and clefts narrower than 2 x radius are filled
   double spacing = 0; ///< mm of the working grid; 0: radius / 3
-  /// mm: the surface is put this far outside the closing (its offset surface), e.g. to enclose
-  /// the input with room for the grid's error of about one spacing.
+  /// mm: the solid is dilated by radius + offset and eroded by radius only, which puts convex parts
+  /// this far out (room for the grid's error) while every gap that stays open is still at least
+  /// twice the radius wide.
   double offset = 0;
   ProgressCallback progress;
 };
 
 /// The surface of the morphological closing of the mesh's solid by a ball of the given radius
-/// (dilation, then erosion), contoured on an axis-aligned grid: closed, manifold and outward,
+/// (dilation, then erosion; with the offset, see above), contoured on an axis-aligned grid: closed, manifold and outward,
 /// accurate to about the grid spacing. Convex parts are unchanged; concave clefts narrower than
 /// twice the radius are bridged with round fillets. Throws std::invalid_argument for a radius or
 /// spacing that is not positive and finite, a negative offset, or when the grid would exceed 200 million voxels.

@@ -57,7 +57,7 @@ int main(int argc, char** argv)
     shapes.push_back({ "woman body (4 mm grid)", [] { return WomanBody().mesh().mesh; } });
   }
   std::printf("maxTriangles %zu, margin %.2f mm\n\n", o.maxTriangles, o.margin);
-  std::printf("| shape | visual tris | collision tris | samples | passes | seconds (decimation) | "
+  std::printf("| shape | visual tris | collision tris | samples | passes | seconds (before the repair) | "
               "max sample distance (mm) | max excess (mm) | extra volume %% | hull crossings | gaps closed (mm) |\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const auto& s : shapes)
@@ -70,7 +70,7 @@ int main(int argc, char** argv)
     double decimation = 0;
     o.progress = [&](double, const std::string& step)
     {
-      if (step == "sampling" && decimation == 0) // decimation, with any gap closing
+      if (step == "enclosing" && decimation == 0) // sampling, gap closing and decimation
       {
         decimation = elapsed();
       }
