@@ -2,6 +2,8 @@
 
 #include "VtkMeshConversion.h"
 
+#include <Eigen/Geometry>
+
 #include <vtkFlyingEdges3D.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
@@ -9,10 +11,92 @@
 #include <vtkPolyData.h>
 #include <vtkSMPTools.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace gravida
 {
+
+namespace
+{
+/// Projection moves every vertex on its own: where the surface passes close to grid nodes, the
+/// corners of slivers can cross over and fold them onto their neighbours (the surface then
+/// overlaps itself and signed distances to it lose their sign). Wherever a triangle turned against
+/// its interpolated self, or two neighbours fold onto each other (normals more than 120 degrees
+/// apart) more than they did before the projection, their corners go back to their interpolated
+/// positions, until nothing is left to restore (at worst the interpolated mesh).
+void restoreFoldedTriangles(TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& linear)
+{
+  auto unitNormal = [](const std::vector<Eigen::Vector3d>& x, const std::array<int, 3>& t)
+  {
+    const Eigen::Vector3d n = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+    const double l = n.norm();
+    return l > 0 ? Eigen::Vector3d(n / l) : Eigen::Vector3d::Zero();
+  };
+  std::vector<std::pair<std::pair<int, int>, int>> halfEdges; // ((lo, hi), triangle)
+  halfEdges.reserve(3 * mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+  {
+    for (int e = 0; e < 3; ++e)
+    {
+      const int a = mesh.triangles[t][e], b = mesh.triangles[t][(e + 1) % 3];
+      halfEdges.push_back({ { std::min(a, b), std::max(a, b) }, static_cast<int>(t) });
+    }
+  }
+  std::sort(halfEdges.begin(), halfEdges.end());
+  std::vector<std::pair<int, int>> neighbours; // triangles sharing an edge
+  for (std::size_t i = 0; i + 1 < halfEdges.size(); ++i)
+  {
+    if (halfEdges[i].first == halfEdges[i + 1].first)
+    {
+      neighbours.emplace_back(halfEdges[i].second, halfEdges[i + 1].second);
+    }
+  }
+  std::vector<Eigen::Vector3d> before(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+  {
+    before[t] = unitNormal(linear, mesh.triangles[t]);
+  }
+  std::vector<Eigen::Vector3d> after(mesh.triangles.size());
+  for (int pass = 0; pass < 100; ++pass)
+  {
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    {
+      after[t] = unitNormal(mesh.points, mesh.triangles[t]);
+    }
+    std::size_t restored = 0;
+    auto restore = [&](int t)
+    {
+      for (int k : mesh.triangles[t])
+      {
+        restored += mesh.points[k] != linear[k] ? 1 : 0;
+        mesh.points[k] = linear[k];
+      }
+    };
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    {
+      if (after[t].dot(before[t]) < 0)
+      {
+        restore(static_cast<int>(t));
+      }
+    }
+    for (const auto& [s, t] : neighbours)
+    {
+      const double folded = after[s].dot(after[t]);
+      if (folded < -0.5 && folded < before[s].dot(before[t]))
+      {
+        restore(s);
+        restore(t);
+      }
+    }
+    if (restored == 0)
+    {
+      return;
+    }
+  }
+}
+} // namespace
 
 TriangleMesh meshImplicitFunction(const std::function<double(const Eigen::Vector3d&)>& f,
   const Box3& box, const ImplicitMeshOptions& options, const ProgressCallback& progress)
@@ -128,6 +212,7 @@ TriangleMesh meshImplicitFunction(const std::function<double(const Eigen::Vector
   reportProgress(progress, 0.8, "projecting");
   if (options.projectionSteps > 0)
   {
+    const std::vector<Eigen::Vector3d> linear = mesh.points;
     const double eps = 1e-4 * h + 1e-7;
     vtkSMPTools::For(0, static_cast<vtkIdType>(mesh.points.size()), [&](vtkIdType i0, vtkIdType i1) {
       for (vtkIdType i = i0; i < i1; ++i)
@@ -162,6 +247,7 @@ TriangleMesh meshImplicitFunction(const std::function<double(const Eigen::Vector
         mesh.points[i] = p;
       }
     });
+    restoreFoldedTriangles(mesh, linear);
   }
   const MeshProperties props = computeMeshProperties(mesh);
   if (props.signedVolume < 0)

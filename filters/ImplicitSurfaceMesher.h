@@ -1,6 +1,9 @@
 // Contours an implicit function into a closed, outward-oriented triangle mesh: sampling on a
-// regular grid (parallel, in a narrow band around the surface), flying edges at the zero level, then Newton projection of every vertex
-// onto the zero set, so the vertices lie on the exact surface to within `tolerance`.
+// regular grid (parallel, in a narrow band around the surface), flying edges at the zero level,
+// then Newton projection of every vertex onto the zero set, so the vertices lie on the exact
+// surface to within `tolerance`. Vertices whose projection would fold a triangle over (slivers
+// where the surface runs close to grid nodes) keep their interpolated positions, so the mesh
+// never overlaps itself there.
 #pragma once
 
 #include "Box3.h"

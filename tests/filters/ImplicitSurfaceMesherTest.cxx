@@ -1,10 +1,14 @@
 // The mesher on analytic surfaces: closed, manifold, outward, vertices on the exact surface.
 #include "ImplicitShapes.h" // smoothUnion, for a test shape
 #include "ImplicitSurfaceMesher.h"
+#include "PelvisSkeleton.h"
+
+#include <Eigen/Geometry>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 using namespace gravida;
 
@@ -73,4 +77,48 @@ TEST(ImplicitSurfaceMesher, EmptyFunctionGivesEmptyMesh)
 {
   auto f = [](const Eigen::Vector3d&) { return 1.0; };
   EXPECT_TRUE(meshImplicitFunction(f, cube(3)).empty());
+}
+
+TEST(ImplicitSurfaceMesher, ProjectionFoldsNoTriangleOntoItsNeighbour)
+{
+  // The iliac wing is a thin plate whose faces run close to grid planes at 1.5 mm: before the
+  // fold guard, projecting the slivers there onto the surface folded pairs of them onto each other
+  // (normals 179.9 degrees apart), and signed distances to the mesh took the wrong side.
+  const PelvisSkeleton skeleton(PelvisSkeleton::canonicalLandmarks());
+  const std::vector<SkeletonPart> parts = skeleton.meshes(1.5);
+  ASSERT_EQ(parts.front().name, "right hip bone");
+  const TriangleMesh& m = parts.front().mesh;
+  std::map<std::pair<int, int>, std::vector<int>> edges;
+  for (int t = 0; t < static_cast<int>(m.triangles.size()); ++t)
+  {
+    for (int e = 0; e < 3; ++e)
+    {
+      const int a = m.triangles[t][e], b = m.triangles[t][(e + 1) % 3];
+      edges[{ std::min(a, b), std::max(a, b) }].push_back(t);
+    }
+  }
+  auto normal = [&](int t)
+  {
+    const auto& x = m.triangles[t];
+    return Eigen::Vector3d((m.points[x[1]] - m.points[x[0]]).cross(m.points[x[2]] - m.points[x[0]]));
+  };
+  std::size_t folded = 0;
+  for (const auto& [edge, triangles] : edges)
+  {
+    ASSERT_EQ(triangles.size(), 2u);
+    const Eigen::Vector3d a = normal(triangles[0]), b = normal(triangles[1]);
+    if (a.norm() > 0 && b.norm() > 0 && a.normalized().dot(b.normalized()) < -0.9)
+    {
+      ++folded;
+    }
+  }
+  EXPECT_EQ(folded, 0u);
+  // The guard keeps the projection elsewhere: nearly all vertices are on the exact surface (229
+  // of 38 840 are not, 150 of them at creases where projection stops anyway).
+  std::size_t off = 0;
+  for (const auto& p : m.points)
+  {
+    off += std::abs(skeleton.partFunction(0, p)) > 1e-4 ? 1 : 0;
+  }
+  EXPECT_LT(off, m.points.size() / 100) << off << " of " << m.points.size();
 }

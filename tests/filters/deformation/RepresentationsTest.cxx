@@ -5,6 +5,7 @@
 #include "AnalyticMeshes.h"
 #include "Box3.h"
 #include "CollisionModel.h"
+#include "PelvisSkeleton.h"
 #include "RigidBehaviour.h"
 #include "RigidMapping.h"
 #include "SceneComponent.h"
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <sstream>
 
 using namespace gravida;
 using gravida::testing::box;
@@ -538,4 +540,55 @@ TEST(SceneComponent, SkeletonIsVisualOnly)
   const auto before = skeleton.visual.points;
   skeleton.update();
   expectPointsNear(skeleton.visual.points, before, 0);
+}
+
+TEST(TriangleMeshDistance, SignAgreesWithTheBonesImplicitFunctionOnTheirContouredMeshes)
+{
+  // Marching-cubes meshes of thin curved plates (the iliac wing, the sacrum) with slivers: the
+  // sign must agree with the solid-angle inside test and with the bone's own implicit function.
+  const PelvisSkeleton skeleton(PelvisSkeleton::canonicalLandmarks());
+  const std::vector<SkeletonPart> parts = skeleton.meshes();
+  for (std::size_t index = 0; index < parts.size(); ++index)
+  {
+    const SkeletonPart& part = parts[index];
+    if (part.name != "right hip bone" && part.name != "sacrum")
+    {
+      continue;
+    }
+    const TriangleMeshDistance d(part.mesh);
+    Box3 b;
+    for (const auto& p : part.mesh.points)
+    {
+      b.extend(p);
+    }
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::size_t disagree = 0, checked = 0;
+    std::string first;
+    while (checked < 600)
+    {
+      const Eigen::Vector3d q =
+        b.lo + (b.hi - b.lo).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      const double s = d.signedDistance(q);
+      const double f = skeleton.partFunction(index, q);
+      if (std::abs(s) < 0.2 || std::abs(f) < 0.2)
+      {
+        continue;
+      }
+      ++checked;
+      const bool inside = windingNumber(part.mesh, q) > 0.5;
+      EXPECT_EQ(inside, f < 0) << part.name << " at " << q.transpose() << ": the mesh itself is off";
+      if (inside != (s < 0))
+      {
+        ++disagree;
+        if (first.empty())
+        {
+          std::ostringstream o;
+          o << q.transpose() << ": signed distance " << s << ", implicit " << f;
+          first = o.str();
+        }
+      }
+    }
+    EXPECT_EQ(disagree, 0u) << part.name << ", first at " << first;
+  }
 }
