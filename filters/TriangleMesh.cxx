@@ -262,4 +262,19 @@ void flipOrientation(TriangleMesh& mesh)
   }
 }
 
+void appendMesh(TriangleMesh& mesh, const TriangleMesh& other)
+{
+  const int offset = static_cast<int>(mesh.points.size());
+  mesh.points.insert(mesh.points.end(), other.points.begin(), other.points.end());
+  mesh.triangles.reserve(mesh.triangles.size() + other.triangles.size());
+  for (auto t : other.triangles)
+  {
+    for (int& i : t)
+    {
+      i += offset;
+    }
+    mesh.triangles.push_back(t);
+  }
+}
+
 } // namespace gravida

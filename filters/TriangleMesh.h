@@ -53,4 +53,7 @@ std::size_t keepLargestComponent(TriangleMesh& mesh);
 /// Reverses every triangle's orientation in place.
 void flipOrientation(TriangleMesh& mesh);
 
+/// Appends another mesh's points and triangles (as further components; nothing is merged).
+void appendMesh(TriangleMesh& mesh, const TriangleMesh& other);
+
 } // namespace gravida

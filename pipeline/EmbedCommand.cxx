@@ -153,19 +153,15 @@ LandmarkSet requireThree(const LandmarkSet& set, const std::filesystem::path& fi
   return out;
 }
 
-TriangleMesh concatenate(const std::vector<NamedMesh>& meshes,
-  std::vector<std::size_t>& pointOffsets)
+/// One mesh of the parts' meshes (NamedMesh, SkeletonPart), with where each part's points start.
+template <typename Part>
+TriangleMesh concatenate(const std::vector<Part>& parts, std::vector<std::size_t>& pointOffsets)
 {
   TriangleMesh all;
-  for (const auto& m : meshes)
+  for (const auto& m : parts)
   {
-    const int base = int(all.points.size());
     pointOffsets.push_back(all.points.size());
-    all.points.insert(all.points.end(), m.mesh.points.begin(), m.mesh.points.end());
-    for (const auto& t : m.mesh.triangles)
-    {
-      all.triangles.push_back({ t[0] + base, t[1] + base, t[2] + base });
-    }
+    appendMesh(all, m.mesh);
   }
   pointOffsets.push_back(all.points.size());
   return all;
@@ -381,6 +377,34 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     warnings.push_back(std::string("no collision model for the body: ") + e.what());
   }
 
+  // The skeleton: its own collision model per bone (they touch and interlock), rigid with the body.
+  reportProgress(progress, 0.7, "collision model of the skeleton");
+  std::vector<std::size_t> boneOffsets;
+  SceneComponent skeletonComponent = makeVisualComponent("skeleton", concatenate(bones, boneOffsets));
+  CollisionModelReport skeletonCollisionReport;
+  try
+  {
+    std::vector<TriangleMesh> boneMeshes;
+    for (const auto& bone : bones)
+    {
+      boneMeshes.push_back(bone.mesh);
+    }
+    CollisionModelOptions so;
+    so.maxTriangles = 4500; // about 700 for each hip bone: thin plates need them (docs)
+    skeletonComponent.collision = makePartwiseCollisionModel(boneMeshes, so, &skeletonCollisionReport);
+    auto skeletonRigid = std::make_shared<RigidBehaviour>();
+    skeletonComponent.behaviour = skeletonRigid;
+    skeletonComponent.mappings = { { Representation::Visual,
+                                     std::make_shared<RigidMapping>(
+                                       skeletonRigid, skeletonComponent.visual.points) },
+      { Representation::Collision,
+        std::make_shared<RigidMapping>(skeletonRigid, skeletonComponent.collision.points) } };
+  }
+  catch (const std::exception& e)
+  {
+    warnings.push_back(std::string("no collision model for the skeleton: ") + e.what());
+  }
+
   // 5. Checks.
   reportProgress(progress, 0.75, "checks");
   TriangleMesh outerMesh = ufu[outer].mesh;
@@ -467,11 +491,13 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     writeMesh(dir / "skeleton" / (fileStemForTissue(bone.name) + ".vtp"), bone.mesh);
   }
   writePolyData(dir / "body.vtp", bodyPolyDataOut);
-  for (const SceneComponent* c : { &ufuComponent, &bodyComponent })
+  for (const auto& [c, file] : { std::pair<const SceneComponent*, const char*>{ &ufuComponent, "ufu.vtp" },
+         { &bodyComponent, "body.vtp" },
+         { &skeletonComponent, "skeleton.vtp" } })
   {
     if (!c->collision.empty())
     {
-      writeMesh(dir / "collision" / (c == &ufuComponent ? "ufu.vtp" : "body.vtp"), c->collision);
+      writeMesh(dir / "collision" / file, c->collision);
     }
   }
   // ITK's convention: the file maps body (fixed) points to UFU (moving) points; 3D Slicer moves
@@ -523,15 +549,11 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
         { "collision_gaps_closed_mm", bodyCollisionReport.gapClosingRadius },
         { "behaviour", "rigid for now; the FFD lattice of the deformation stage goes here" } } },
     { "skeleton",
-      { { "visual_triangles",
-          [&]
-          {
-            std::size_t n = 0;
-            for (const auto& b : bones)
-              n += b.mesh.triangles.size();
-            return n;
-          }() },
-        { "behaviour", "none (a visual landmark)" } } }
+      { { "visual_triangles", skeletonComponent.visual.triangles.size() },
+        { "collision_triangles", skeletonComponent.collision.triangles.size() },
+        { "collision_extra_volume_fraction", skeletonCollisionReport.extraVolumeFraction() },
+        { "collision_parts", bones.size() },
+        { "behaviour", "rigid, with the body (a landmark, not simulated)" } } }
   };
   doc["notes"] = notes;
   doc["warnings"] = warnings;

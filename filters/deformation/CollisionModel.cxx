@@ -533,28 +533,26 @@ TriangleMesh makeCollisionModel(const TriangleMesh& input,
   {
     const bool last = attempt + 1 == radii.size();
     closingRadius = radii[attempt];
-    if (closingRadius > 0)
-    {
-      // A contoured grid surface has slivers and zero-area triangles whose normals the repair
-      // cannot push along: it is always decimated, at least to half its size.
-      const TriangleMesh closing = closed(closingRadius);
-      collision = progressiveHull(
-        closing, std::min(options.maxTriangles, closing.triangles.size() / 2), decimating);
-    }
-    else
-    {
-      collision = hullOf(visual);
-    }
-    if (closingRadius == 0)
-    {
-      hullCrossings = static_cast<long long>(countSelfIntersections(collision));
-      if (hullCrossings > 0 && !last)
-      {
-        continue;
-      }
-    }
     try
     {
+      if (closingRadius > 0)
+      {
+        // A contoured grid surface has slivers and zero-area triangles whose normals the repair
+        // cannot push along: it is always decimated, at least to half its size.
+        const TriangleMesh closing = closed(closingRadius);
+        collision = progressiveHull(
+          closing, std::min(options.maxTriangles, closing.triangles.size() / 2), decimating);
+      }
+      else
+      {
+        // Throws when the topology (many parts, holes) allows no fewer triangles.
+        collision = hullOf(visual);
+        hullCrossings = static_cast<long long>(countSelfIntersections(collision));
+        if (hullCrossings > 0 && !last)
+        {
+          continue;
+        }
+      }
       passes = enclose(collision, samples, options, state);
       break;
     }
@@ -586,6 +584,68 @@ TriangleMesh makeCollisionModel(const TriangleMesh& input,
   }
   reportProgress(options.progress, 1.0, "done");
   return collision;
+}
+
+TriangleMesh makePartwiseCollisionModel(const std::vector<TriangleMesh>& parts,
+  const CollisionModelOptions& options,
+  CollisionModelReport* report)
+{
+  std::size_t total = 0;
+  double weights = 0;
+  for (const auto& p : parts)
+  {
+    total += p.triangles.size();
+    weights += std::sqrt(static_cast<double>(p.triangles.size()));
+  }
+  if (parts.empty() || total == 0)
+  {
+    throw std::invalid_argument("makePartwiseCollisionModel: there are no parts with triangles.");
+  }
+  TriangleMesh all;
+  CollisionModelReport sum;
+  sum.hullCrossings = 0;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+  {
+    CollisionModelOptions o = options;
+    // Small parts need relatively more triangles than large ones for the same looseness.
+    o.maxTriangles = std::max<std::size_t>(60,
+      static_cast<std::size_t>(static_cast<double>(options.maxTriangles) *
+        std::sqrt(static_cast<double>(parts[i].triangles.size())) / weights));
+    const std::string step = "part " + std::to_string(i + 1) + " of " + std::to_string(parts.size());
+    o.progress = [&](double f, const std::string& what)
+    {
+      reportProgress(options.progress, (static_cast<double>(i) + f) / parts.size(), step + ": " + what);
+    };
+    CollisionModelReport r;
+    TriangleMesh model;
+    try
+    {
+      model = makeCollisionModel(parts[i], o, &r);
+    }
+    catch (const std::exception& e)
+    {
+      throw std::runtime_error("makePartwiseCollisionModel: " + step + ": " + e.what());
+    }
+    appendMesh(all, model);
+    sum.visualTriangles += r.visualTriangles;
+    sum.collisionTriangles += r.collisionTriangles;
+    sum.samples += r.samples;
+    sum.sampleSpacing = std::max(sum.sampleSpacing, r.sampleSpacing);
+    sum.surfaceEnclosed = i == 0 ? r.surfaceEnclosed : sum.surfaceEnclosed && r.surfaceEnclosed;
+    sum.repairPasses = std::max(sum.repairPasses, r.repairPasses);
+    sum.hullCrossings += std::max(0LL, r.hullCrossings);
+    sum.gapClosingRadius = std::max(sum.gapClosingRadius, r.gapClosingRadius);
+    sum.maxSampleDistance = i == 0 ? r.maxSampleDistance : std::max(sum.maxSampleDistance, r.maxSampleDistance);
+    sum.maxExcess = std::max(sum.maxExcess, r.maxExcess);
+    sum.selfIntersections += r.selfIntersections;
+    sum.visualVolume += r.visualVolume;
+    sum.collisionVolume += r.collisionVolume;
+  }
+  if (report)
+  {
+    *report = sum;
+  }
+  return all;
 }
 
 } // namespace gravida

@@ -99,6 +99,17 @@ TriangleMesh makeCollisionModel(const TriangleMesh& visual,
   const CollisionModelOptions& options = {},
   CollisionModelReport* report = nullptr);
 
+/// The collision model of a component made of separate closed parts that touch or interlock (the
+/// bones of the pelvis and the lumbar spine): each part gets its own model, with a share of
+/// options.maxTriangles in proportion to the square root of its visual triangles (at least 60;
+/// the shares add up to no more than maxTriangles unless a part falls to the floor), and the result holds
+/// them all as its components (they may overlap where the parts touch; their union encloses every
+/// part). A part that cannot be modelled throws std::runtime_error naming it. The report adds up
+/// the parts (largest of distances, excess, passes and closing radius; sums of the rest).
+TriangleMesh makePartwiseCollisionModel(const std::vector<TriangleMesh>& parts,
+  const CollisionModelOptions& options = {},
+  CollisionModelReport* report = nullptr);
+
 /// Pairs of triangles (indices, first < second) without a common corner where an edge of one
 /// passes through the other, found through a grid of cells the size of the mean edge.
 std::vector<std::pair<int, int>> selfIntersectingTriangles(const TriangleMesh& mesh);

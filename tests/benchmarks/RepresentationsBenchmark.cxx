@@ -4,6 +4,7 @@
 //     [--no-body]
 #include "AnalyticMeshes.h"
 #include "CollisionModel.h"
+#include "PelvisSkeleton.h"
 #include "WomanBody.h"
 
 #include <chrono>
@@ -91,6 +92,32 @@ int main(int argc, char** argv)
       r.hullCrossings,
       r.gapClosingRadius);
     std::fflush(stdout);
+  }
+  if (body)
+  {
+    // Eleven bones and the discs, touching and interlocking: one model per part.
+    std::vector<TriangleMesh> parts;
+    for (const auto& part : PelvisSkeleton(WomanBody().landmarks()).meshes(1.5))
+    {
+      parts.push_back(part.mesh);
+    }
+    CollisionModelReport r;
+    const auto t0 = std::chrono::steady_clock::now();
+    CollisionModelOptions po = o;
+    po.maxTriangles = 4500; // what gravida embed gives the skeleton
+    makePartwiseCollisionModel(parts, po, &r);
+    std::printf("| pelvis and lumbar skeleton, 11 parts (1.5 mm grid) | %zu | %zu | %zu | %d | %.2f | "
+                "%.3f | %.2f | %.2f | %lld | %.0f |\n",
+      r.visualTriangles,
+      r.collisionTriangles,
+      r.samples,
+      r.repairPasses,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+      r.maxSampleDistance,
+      r.maxExcess,
+      100 * r.extraVolumeFraction(),
+      r.hullCrossings,
+      r.gapClosingRadius);
   }
   return 0;
 }

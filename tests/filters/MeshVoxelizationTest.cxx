@@ -38,20 +38,6 @@ std::size_t count(const BinaryVolume& v)
   return n;
 }
 
-TriangleMesh joined(TriangleMesh a, const TriangleMesh& b)
-{
-  const int offset = static_cast<int>(a.points.size());
-  a.points.insert(a.points.end(), b.points.begin(), b.points.end());
-  for (auto t : b.triangles)
-  {
-    for (int& i : t)
-    {
-      i += offset;
-    }
-    a.triangles.push_back(t);
-  }
-  return a;
-}
 } // namespace
 
 TEST(MeshVoxelization, CubeThroughVoxelCentresCountsEveryCentreOnce)
@@ -168,7 +154,8 @@ TEST(GapClosing, TwoSpheresAcrossANarrowGapBecomeOneSolidThatHoldsBoth)
   {
     p.x() += R + gap / 2;
   }
-  const TriangleMesh both = joined(a, b);
+  TriangleMesh both = a;
+  appendMesh(both, b);
   GapClosingOptions o;
   o.radius = 6;
   o.spacing = 0.75;

@@ -114,12 +114,17 @@ TEST(Embed, FirstTrimesterUnitSitsInTheBuiltInBody)
   EXPECT_GT(checks["skin_clearance_mm"].get<double>(), 3.0);
   // The phantom's landmarks are congruent with the 167 cm body's: a rigid fit leaves nothing.
   EXPECT_LT(report["registration"]["rms_mm"].get<double>(), 1e-6);
-  EXPECT_TRUE(report["warnings"].empty()) << report["warnings"];
+  for (const auto& w : report["warnings"])
+  {
+    // Without an X display the picture is skipped; nothing else may be wrong.
+    EXPECT_EQ(w.get<std::string>().rfind("no X display", 0), 0u) << w;
+  }
   for (const char* f : { "body.vtp",
          "transform.tfm",
          "landmarks.mrk.json",
          "collision/ufu.vtp",
          "collision/body.vtp",
+         "collision/skeleton.vtp",
          "ufu/uterine_wall.vtp",
          "ufu/fetal_body.vtp",
          "skeleton/sacrum.vtp" })
@@ -153,6 +158,35 @@ TEST(Embed, FirstTrimesterUnitSitsInTheBuiltInBody)
     EXPECT_EQ(outside, 0u) << name << ": visual vertices less than the 0.5 mm margin inside";
   }
   EXPECT_GT(report["representations"]["body"]["collision_gaps_closed_mm"].get<double>(), 0);
+  // The skeleton's: one closed model per bone, few thousand triangles, around every bone (every
+  // 40th vertex, by the winding number: the bones' models overlap where the bones touch).
+  const TriangleMesh bones = readMesh(out / "collision" / "skeleton.vtp");
+  const MeshProperties bp = computeMeshProperties(bones);
+  EXPECT_TRUE(bp.closed);
+  EXPECT_LE(bones.triangles.size(), 4500u);
+  std::size_t outsideBones = 0, checked = 0, boneComponents = 0;
+  for (const auto& entry : fs::directory_iterator(out / "skeleton"))
+  {
+    const TriangleMesh bone = readMesh(entry.path());
+    boneComponents += computeMeshProperties(bone).components; // the discs are five
+    for (std::size_t i = 0; i < bone.points.size(); i += 40, ++checked)
+    {
+      double winding = 0;
+      for (const auto& t : bones.triangles)
+      {
+        const Eigen::Vector3d a = bones.points[t[0]] - bone.points[i],
+                              b = bones.points[t[1]] - bone.points[i],
+                              c = bones.points[t[2]] - bone.points[i];
+        const double la = a.norm(), lb = b.norm(), lc = c.norm();
+        winding += 2 * std::atan2(a.dot(b.cross(c)),
+                         la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+      }
+      outsideBones += winding / (4 * M_PI) < 0.5 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(checked, 4000u);
+  EXPECT_EQ(outsideBones, 0u);
+  EXPECT_EQ(bp.components, boneComponents);
 }
 
 TEST(Embed, PictureMatchesItsBaseline)

@@ -306,16 +306,7 @@ TEST(CollisionModel, PartsCloserThanTwiceTheMarginHaveTheirGapClosed)
 {
   // Two boxes 0.4 mm apart with a 0.5 mm margin: each collision box would reach into the other.
   TriangleMesh visual = box({ 0, 0, 0 }, { 10, 10, 10 });
-  const TriangleMesh second = box({ 10.4, 0, 0 }, { 20.4, 10, 10 });
-  for (auto t : second.triangles)
-  {
-    for (int& i : t)
-    {
-      i += 8;
-    }
-    visual.triangles.push_back(t);
-  }
-  visual.points.insert(visual.points.end(), second.points.begin(), second.points.end());
+  appendMesh(visual, box({ 10.4, 0, 0 }, { 20.4, 10, 10 }));
   CollisionModelOptions o;
   o.margin = 0.5;
   o.gapClosing = 0; // as they are: refused with the reason
@@ -339,6 +330,40 @@ TEST(CollisionModel, PartsCloserThanTwiceTheMarginHaveTheirGapClosed)
   o.margin = 0.15;
   EXPECT_LT(expectValidCollisionModel(visual, o, 50, &report), 0.2);
   EXPECT_EQ(report.gapClosingRadius, 0);
+}
+
+TEST(CollisionModel, PartwiseModelEnclosesEachOfTwoInterlockingParts)
+{
+  // A sphere through the hole of a torus, touching it all round (as a femoral head sits in its
+  // acetabulum): one model per part, together within the budget.
+  const TriangleMesh ring = torus(30, 10, 160, 64);
+  const TriangleMesh ball = icosphere(20, 5);
+  CollisionModelOptions o;
+  o.maxTriangles = 2000;
+  CollisionModelReport report;
+  const TriangleMesh c = makePartwiseCollisionModel({ ring, ball }, o, &report);
+  EXPECT_LE(c.triangles.size(), o.maxTriangles);
+  EXPECT_EQ(report.collisionTriangles, c.triangles.size());
+  const MeshProperties p = computeMeshProperties(c);
+  EXPECT_TRUE(p.closed);
+  EXPECT_EQ(p.components, 2u);
+  EXPECT_EQ(countOutside(c, surfacePoints(ring, 0, 1)), 0u);
+  EXPECT_EQ(countOutside(c, surfacePoints(ball, 0, 1)), 0u);
+  EXPECT_LE(report.maxSampleDistance, -o.margin);
+  EXPECT_NEAR(report.visualVolume,
+    computeMeshProperties(ring).signedVolume + computeMeshProperties(ball).signedVolume, 1e-6);
+  // A broken part is named.
+  TriangleMesh open = icosphere(5, 2);
+  open.triangles.pop_back();
+  try
+  {
+    makePartwiseCollisionModel({ ball, open }, o);
+    FAIL() << "an open part was accepted";
+  }
+  catch (const std::exception& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("part 2 of 2"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CollisionModel, InwardOrientedInputGivesAnOutwardModel)
@@ -532,7 +557,7 @@ TEST(SceneComponent, MappingOfAnotherBehaviourIsRefused)
   EXPECT_THROW(RigidMapping(nullptr, {}), std::invalid_argument);
 }
 
-TEST(SceneComponent, SkeletonIsVisualOnly)
+TEST(SceneComponent, VisualComponentHasNoCollisionNorBehaviour)
 {
   SceneComponent skeleton = makeVisualComponent("skeleton", box({ 0, 0, 0 }, { 10, 20, 30 }));
   EXPECT_FALSE(skeleton.behaviour);
