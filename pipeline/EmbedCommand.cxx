@@ -338,12 +338,7 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
   {
     warnings.push_back(std::string("no collision model for the UFU: ") + e.what());
   }
-  auto rigid = std::make_shared<RigidBehaviour>();
-  ufuComponent.behaviour = rigid;
-  ufuComponent.mappings = { { Representation::Visual,
-                              std::make_shared<RigidMapping>(rigid, ufuComponent.visual.points) },
-    { Representation::Collision,
-      std::make_shared<RigidMapping>(rigid, ufuComponent.collision.points) } };
+  auto rigid = attachRigidBehaviour(ufuComponent);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = reg.rotation;
   pose.translation() = reg.translation;
@@ -362,13 +357,6 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
   try
   {
     bodyComponent.collision = makeCollisionModel(bodyMesh, {}, &bodyCollisionReport);
-    auto bodyRigid = std::make_shared<RigidBehaviour>();
-    bodyComponent.behaviour = bodyRigid;
-    bodyComponent.mappings = { { Representation::Visual,
-                                 std::make_shared<RigidMapping>(
-                                   bodyRigid, bodyComponent.visual.points) },
-      { Representation::Collision,
-        std::make_shared<RigidMapping>(bodyRigid, bodyComponent.collision.points) } };
   }
   catch (const std::exception& e)
   {
@@ -376,6 +364,7 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     // placed into, with the reason in the report.
     warnings.push_back(std::string("no collision model for the body: ") + e.what());
   }
+  attachRigidBehaviour(bodyComponent);
 
   // The skeleton: its own collision model per bone (they touch and interlock), rigid with the body.
   reportProgress(progress, 0.7, "collision model of the skeleton");
@@ -392,18 +381,12 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     CollisionModelOptions so;
     so.maxTriangles = 4500; // about 700 for each hip bone: thin plates need them (docs)
     skeletonComponent.collision = makePartwiseCollisionModel(boneMeshes, so, &skeletonCollisionReport);
-    auto skeletonRigid = std::make_shared<RigidBehaviour>();
-    skeletonComponent.behaviour = skeletonRigid;
-    skeletonComponent.mappings = { { Representation::Visual,
-                                     std::make_shared<RigidMapping>(
-                                       skeletonRigid, skeletonComponent.visual.points) },
-      { Representation::Collision,
-        std::make_shared<RigidMapping>(skeletonRigid, skeletonComponent.collision.points) } };
   }
   catch (const std::exception& e)
   {
     warnings.push_back(std::string("no collision model for the skeleton: ") + e.what());
   }
+  attachRigidBehaviour(skeletonComponent);
 
   // 5. Checks.
   reportProgress(progress, 0.75, "checks");

@@ -71,13 +71,21 @@ SceneComponent makeRigidComponent(std::string name,
   c.visual = std::move(visual);
   Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
   rest.translation() = solidCentroid(c.visual);
+  attachRigidBehaviour(c, rest);
+  return c;
+}
+
+std::shared_ptr<RigidBehaviour> attachRigidBehaviour(SceneComponent& c, const Eigen::Isometry3d& rest)
+{
   auto rigid = std::make_shared<RigidBehaviour>(rest);
   c.behaviour = rigid;
-  c.mappings.push_back(
-    { Representation::Visual, std::make_shared<RigidMapping>(rigid, c.visual.points) });
-  c.mappings.push_back(
-    { Representation::Collision, std::make_shared<RigidMapping>(rigid, c.collision.points) });
-  return c;
+  c.mappings = { { Representation::Visual, std::make_shared<RigidMapping>(rigid, c.visual.points) } };
+  if (!c.collision.empty())
+  {
+    c.mappings.push_back(
+      { Representation::Collision, std::make_shared<RigidMapping>(rigid, c.collision.points) });
+  }
+  return rigid;
 }
 
 SceneComponent makeVisualComponent(std::string name, TriangleMesh visual)

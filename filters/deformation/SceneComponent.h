@@ -15,6 +15,7 @@
 #include "BehaviourModel.h"
 #include "CollisionModel.h"
 #include "Mapping.h"
+#include "RigidBehaviour.h"
 #include "TriangleMesh.h"
 
 #include <memory>
@@ -67,6 +68,12 @@ SceneComponent makeRigidComponent(std::string name,
   TriangleMesh visual,
   const CollisionModelOptions& options = {},
   CollisionModelReport* report = nullptr);
+
+/// Gives a component with its visual and (when not empty) collision meshes in place a RigidBehaviour
+/// with the given rest pose and one RigidMapping for each mesh, replacing any it had; returns the
+/// behaviour.
+std::shared_ptr<RigidBehaviour> attachRigidBehaviour(SceneComponent& component,
+  const Eigen::Isometry3d& rest = Eigen::Isometry3d::Identity());
 
 /// A component that is only drawn: no collision model, no behaviour, no mappings (the skeleton).
 SceneComponent makeVisualComponent(std::string name, TriangleMesh visual);
