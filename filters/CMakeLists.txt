@@ -16,6 +16,7 @@ add_library(gravida_filters
   reconstruction/MlsSurface.cxx
   reconstruction/PointCloudIndex.cxx
   reconstruction/TissueReconstruction.cxx
+  reconstruction/vtkGravidaTissueReconstruction.cxx
   registration/LandmarkRegistration.cxx
   registration/vtkGravidaLandmarkRegistration.cxx
   registration/BodyFrameDetection.cxx
