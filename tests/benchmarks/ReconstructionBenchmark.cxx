@@ -215,25 +215,33 @@ int main(int argc, char** argv)
       const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       double meshing = 0;
-      std::printf("%-8s %-7s %9s %9s %9s %9s %9s\n",
+      std::printf("%-8s %-7s %9s %9s %9s %9s %9s %9s %22s\n",
         "label",
         "method",
         "sampling",
         "normals",
         "filtering",
         "meshing",
-        "mL");
+        "mL",
+        "vertices",
+        "coordinate sum");
       for (const auto& s : surfaces)
       {
         meshing += s.secondsMeshing;
-        std::printf("%-8d %-7s %9.2f %9.2f %9.2f %9.2f %9.1f\n",
+        // A fingerprint of the mesh: speed work that keeps the result keeps it to the last digit.
+        double sum = 0;
+        for (const auto& x : s.mesh.points)
+          sum += x[0] + 2.0 * x[1] + 3.0 * x[2];
+        std::printf("%-8d %-7s %9.2f %9.2f %9.2f %9.2f %9.1f %9zu %22.15e\n",
           s.label,
           s.method.c_str(),
           s.secondsSampling,
           s.secondsNormals,
           s.secondsFiltering,
           s.secondsMeshing,
-          s.meshVolume / 1000.0);
+          s.meshVolume / 1000.0,
+          s.mesh.points.size(),
+          sum);
         if (s.methodReason != "requested")
           std::printf("#   label %d: %s\n", s.label, s.methodReason.c_str());
         for (const auto& w : s.warnings)
