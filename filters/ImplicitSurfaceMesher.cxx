@@ -163,8 +163,7 @@ TriangleMesh meshImplicitFunction(const std::function<double(const Eigen::Vector
       }
     });
   }
-  const MeshProperties props = computeMeshProperties(mesh);
-  if (props.signedVolume < 0)
+  if (signedVolume(mesh) < 0)
   {
     flipOrientation(mesh);
   }

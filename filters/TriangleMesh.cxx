@@ -114,42 +114,71 @@ MeshProperties computeMeshProperties(const TriangleMesh& mesh)
   }
 
   // A vertex is manifold when the edges opposite to it in its triangles (its link) form one
-  // connected path or cycle.
-  std::vector<std::vector<std::array<int, 2>>> link(mesh.points.size());
+  // connected path or cycle. The links of all vertices in one array (offsets per vertex), and
+  // scratch space reused from vertex to vertex: a mesh of a million vertices would otherwise
+  // make millions of small allocations.
+  std::vector<std::size_t> start(mesh.points.size() + 1, 0);
   for (const auto& t : mesh.triangles)
   {
     for (int e = 0; e < 3; ++e)
     {
-      link[t[e]].push_back({ t[(e + 1) % 3], t[(e + 2) % 3] });
+      ++start[t[e] + 1];
+    }
+  }
+  for (std::size_t v = 0; v < mesh.points.size(); ++v)
+  {
+    start[v + 1] += start[v];
+  }
+  std::vector<std::array<int, 2>> link(start.back());
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (const auto& t : mesh.triangles)
+    {
+      for (int e = 0; e < 3; ++e)
+      {
+        link[fill[t[e]]++] = { t[(e + 1) % 3], t[(e + 2) % 3] };
+      }
     }
   }
   std::size_t usedVertices = 0;
-  for (std::size_t v = 0; v < link.size(); ++v)
+  std::vector<int> nodes;
+  std::vector<int> parent;
+  for (std::size_t v = 0; v < mesh.points.size(); ++v)
   {
     if (!used[v])
     {
       continue;
     }
     ++usedVertices;
-    std::vector<int> nodes;
-    for (const auto& e : link[v])
+    nodes.clear();
+    for (std::size_t l = start[v]; l < start[v + 1]; ++l)
     {
-      nodes.push_back(e[0]);
-      nodes.push_back(e[1]);
+      nodes.push_back(link[l][0]);
+      nodes.push_back(link[l][1]);
     }
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-    DisjointSets s(nodes.size());
+    parent.resize(nodes.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&parent](int x)
+    {
+      while (parent[x] != x)
+      {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+      }
+      return x;
+    };
     auto idx = [&](int n)
     { return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), n) - nodes.begin()); };
-    for (const auto& e : link[v])
+    for (std::size_t l = start[v]; l < start[v + 1]; ++l)
     {
-      s.unite(idx(e[0]), idx(e[1]));
+      parent[find(idx(link[l][0]))] = find(idx(link[l][1]));
     }
     int roots = 0;
     for (std::size_t n = 0; n < nodes.size(); ++n)
     {
-      roots += s.find(static_cast<int>(n)) == static_cast<int>(n) ? 1 : 0;
+      roots += find(static_cast<int>(n)) == static_cast<int>(n) ? 1 : 0;
     }
     if (roots > 1)
     {
@@ -252,6 +281,19 @@ std::size_t keepLargestComponent(TriangleMesh& mesh)
       taken = taken || keep;
       return keep;
     });
+}
+
+double signedVolume(const TriangleMesh& mesh)
+{
+  double volume = 0.0;
+  for (const auto& t : mesh.triangles)
+  {
+    const Eigen::Vector3d& a = mesh.points[t[0]];
+    const Eigen::Vector3d& b = mesh.points[t[1]];
+    const Eigen::Vector3d& c = mesh.points[t[2]];
+    volume += a.dot(b.cross(c)) / 6.0; // as computeMeshProperties sums it
+  }
+  return volume;
 }
 
 void flipOrientation(TriangleMesh& mesh)

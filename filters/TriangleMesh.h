@@ -50,6 +50,9 @@ std::size_t removeSmallComponents(TriangleMesh& mesh, double minVolume);
 /// the uterine wall, whose mesh also holds its inner surface); returns how many were removed.
 std::size_t keepLargestComponent(TriangleMesh& mesh);
 
+/// The signed volume of computeMeshProperties alone (mm^3, positive for outward normals).
+double signedVolume(const TriangleMesh& mesh);
+
 /// Reverses every triangle's orientation in place.
 void flipOrientation(TriangleMesh& mesh);
 

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -142,6 +143,108 @@ private:
   Eigen::Vector3d Spacing, Last;
 };
 
+// Which parts of space are certainly farther than `radius` from every point of a set: a grid of
+// cells (about radius / 4 wide) marking the cells that hold a point, dilated by enough cells to
+// cover the radius. far(q) is true only when no point lies within `radius` of q (a point in a
+// cell more than `Reach` cells away along some axis is more than Reach - 1 cells, i.e. more
+// than the radius plus a cell, away), so it can skip an exact query without changing its answer.
+class FarFromPoints
+{
+public:
+  FarFromPoints(const std::vector<Eigen::Vector3d>& points, double radius)
+    : Radius(radius)
+  {
+    Box3 box;
+    for (const auto& p : points)
+    {
+      box.extend(p);
+    }
+    if (points.empty() || !(radius > 0))
+    {
+      return;
+    }
+    Cell = radius / 4.0;
+    Reach = static_cast<int>(std::ceil(radius / Cell)) + 1;
+    Lo = box.lo.array() - (Reach + 1) * Cell;
+    for (int d = 0; d < 3; ++d)
+    {
+      N[d] = static_cast<int>(std::floor((box.hi[d] - Lo[d]) / Cell)) + Reach + 2;
+    }
+    std::vector<char> occupied(static_cast<std::size_t>(N[0]) * N[1] * N[2], 0);
+    for (const auto& p : points)
+    {
+      int c[3];
+      for (int d = 0; d < 3; ++d)
+      {
+        c[d] = std::clamp(static_cast<int>(std::floor((p[d] - Lo[d]) / Cell)), 0, N[d] - 1);
+      }
+      occupied[linear(c[0], c[1], c[2])] = 1;
+    }
+    // Chebyshev dilation by Reach cells, one axis at a time (running counts along each line).
+    std::vector<int> run;
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+      const int len = N[axis];
+      run.assign(len + 1, 0);
+      for (int u = 0; u < N[a1]; ++u)
+        for (int v = 0; v < N[a2]; ++v)
+        {
+          int c[3];
+          c[a1] = u;
+          c[a2] = v;
+          for (int i = 0; i < len; ++i)
+          {
+            c[axis] = i;
+            run[i + 1] = run[i] + occupied[linear(c[0], c[1], c[2])];
+          }
+          for (int i = 0; i < len; ++i)
+          {
+            c[axis] = i;
+            const int lo = std::max(0, i - Reach), hi = std::min(len, i + Reach + 1);
+            occupied[linear(c[0], c[1], c[2])] = run[hi] - run[lo] > 0 ? 1 : 0;
+          }
+        }
+    }
+    Near = std::move(occupied);
+  }
+
+  /// True only when no point lies within `radius` (given at construction, or less) of q.
+  bool far(const Eigen::Vector3d& q, double radius) const
+  {
+    if (Near.empty())
+    {
+      return true;
+    }
+    if (radius > Radius)
+    {
+      return false; // not known: ask the exact query
+    }
+    int c[3];
+    for (int d = 0; d < 3; ++d)
+    {
+      const double x = std::floor((q[d] - Lo[d]) / Cell);
+      if (!(x >= 0) || x >= N[d])
+      {
+        return true; // beyond the padding, which is wider than the radius
+      }
+      c[d] = static_cast<int>(x);
+    }
+    return !Near[linear(c[0], c[1], c[2])];
+  }
+
+private:
+  std::size_t linear(int i, int j, int k) const
+  {
+    return i + static_cast<std::size_t>(N[0]) * (j + static_cast<std::size_t>(N[1]) * k);
+  }
+  double Radius = 0, Cell = 1;
+  int Reach = 0;
+  Eigen::Vector3d Lo{ 0, 0, 0 };
+  int N[3] = { 0, 0, 0 };
+  std::vector<char> Near; ///< empty: no points at all
+};
+
 // The MLS samples of one tissue after filtering.
 struct TissueSamples
 {
@@ -183,6 +286,7 @@ public:
       }
     }
     Index = std::make_unique<PointCloudIndex>(All);
+    AllFar = std::make_unique<FarFromPoints>(All, H);
     ToIndex = labels.geometry.indexToWorldMatrix().inverse();
   }
 
@@ -204,14 +308,25 @@ public:
   /// Negative inside the region of tissue `t` in the partition.
   double region(std::size_t t, const Eigen::Vector3d& q) const
   {
-    thread_local std::vector<std::pair<std::size_t, double>> found;
-    Index->withinRadius(q, H, found);
-    return regionFrom(t, q, found);
+    Scratch& z = scratch();
+    z.near.clear();
+    z.within.clear();
+    // Far from every sample (most centres of skipped blocks) the radius query finds nothing.
+    if (!AllFar->far(q, H))
+    {
+      Index->withinRadius(q, H, z.found);
+      gather(z.found, z.near);
+      for (std::size_t k = 0; k < z.found.size(); ++k)
+      {
+        z.within.push_back({ static_cast<std::uint32_t>(k), z.found[k].second });
+      }
+    }
+    return regionFrom(t, q, z.near.data(), z.within.data(), z.within.size(), z);
   }
 
   /// region(t, q) at every point of a small cluster (a block of the marching grid): one kD-tree
-  /// query gathers the samples within reach of the whole cluster, and each point scans that
-  /// short, contiguous list instead of walking the tree.
+  /// query gathers the samples within reach of the whole cluster (copied next to each other),
+  /// and each point scans that short, contiguous list instead of walking the tree.
   void regionBlock(std::size_t t,
     const std::vector<Eigen::Vector3d>& qs,
     std::vector<double>& values) const
@@ -228,65 +343,172 @@ public:
     }
     const Eigen::Vector3d c = box.center();
     const double r = 0.5 * box.size().norm();
-    thread_local std::vector<std::pair<std::size_t, double>> candidates, found;
-    thread_local std::vector<Eigen::Vector3d> positions;
-    Index->withinRadius(c, r + H + 1e-9 * (1.0 + r + H), candidates);
-    positions.resize(candidates.size());
-    for (std::size_t k = 0; k < candidates.size(); ++k)
-    {
-      positions[k] = All[candidates[k].first];
-    }
-    const double h2 = H * H;
+    Scratch& z = scratch();
+    Index->withinRadius(c, r + H + 1e-9 * (1.0 + r + H), z.found);
+    gather(z.found, z.near);
+    const Candidate* near = z.near.data();
+    const std::size_t count = z.near.size();
+    // Each octant of the block scans only the candidates within reach of it (a third of the
+    // block's, for 4^3 blocks), in the same order, so every point finds the same samples in the
+    // same order as a radius query of its own.
+    z.octantOf.resize(qs.size());
+    Box3 octants[8];
     for (std::size_t p = 0; p < qs.size(); ++p)
     {
       const Eigen::Vector3d& q = qs[p];
-      found.clear();
-      for (std::size_t k = 0; k < positions.size(); ++k)
+      z.octantOf[p] = (q[0] > c[0] ? 1u : 0u) | (q[1] > c[1] ? 2u : 0u) | (q[2] > c[2] ? 4u : 0u);
+      octants[z.octantOf[p]].extend(q);
+    }
+    z.px.resize(count);
+    z.py.resize(count);
+    z.pz.resize(count);
+    z.d2.resize(count);
+    z.reachable.resize(count);
+    z.within.resize(count);
+    double* px = z.px.data();
+    double* py = z.py.data();
+    double* pz = z.pz.data();
+    double* d2 = z.d2.data();
+    std::uint32_t* reachable = z.reachable.data();
+    Neighbour* within = z.within.data();
+    const double h2 = H * H;
+    for (std::uint32_t octant = 0; octant < 8; ++octant)
+    {
+      const Box3& ob = octants[octant];
+      if (!ob.valid())
       {
-        const double dx = positions[k][0] - q[0], dy = positions[k][1] - q[1],
-                     dz = positions[k][2] - q[2];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 < h2) // as nanoflann's radius search
+        continue;
+      }
+      const Eigen::Vector3d oc = ob.center();
+      const double reach = 0.5 * ob.size().norm() + H;
+      const double reach2 = reach * reach * (1.0 + 1e-9) + 1e-9;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < count; ++k)
+      {
+        if ((near[k].position - oc).squaredNorm() <= reach2)
         {
-          found.emplace_back(candidates[k].first, d2);
+          reachable[n] = static_cast<std::uint32_t>(k);
+          px[n] = near[k].position[0];
+          py[n] = near[k].position[1];
+          pz[n] = near[k].position[2];
+          ++n;
         }
       }
-      values[p] = regionFrom(t, q, found);
+      for (std::size_t p = 0; p < qs.size(); ++p)
+      {
+        if (z.octantOf[p] != octant)
+        {
+          continue;
+        }
+        const double qx = qs[p][0], qy = qs[p][1], qz = qs[p][2];
+        for (std::size_t k = 0; k < n; ++k)
+        {
+          const double dx = px[k] - qx, dy = py[k] - qy, dz = pz[k] - qz;
+          d2[k] = dx * dx + dy * dy + dz * dz;
+        }
+        std::size_t found = 0;
+        for (std::size_t k = 0; k < n; ++k)
+        {
+          if (d2[k] < h2) // as nanoflann's radius search
+          {
+            within[found++] = { reachable[k], d2[k] };
+          }
+        }
+        values[p] = regionFrom(t, qs[p], near, within, found, z);
+      }
     }
   }
 
 private:
+  // A sample near the point being evaluated, copied out of the big arrays so that the scans of
+  // a block read one short contiguous list.
+  struct Candidate
+  {
+    Eigen::Vector3d position, normal;
+    int owner;
+  };
+  struct Neighbour
+  {
+    std::uint32_t candidate;
+    double d2;
+  };
+  // Per-thread working memory, allocated once.
+  struct Scratch
+  {
+    std::vector<std::pair<std::size_t, double>> found;
+    std::vector<Candidate> near;
+    std::vector<Neighbour> within;
+    std::vector<std::uint32_t> octantOf, reachable;
+    std::vector<double> px, py, pz, d2;
+    std::vector<Moments> m;
+    std::vector<double> nearestD2;
+    std::vector<std::uint32_t> nearestIndex;
+    std::vector<int> touched;
+  };
+  static Scratch& scratch()
+  {
+    thread_local Scratch z;
+    return z;
+  }
+
+  void gather(const std::vector<std::pair<std::size_t, double>>& found,
+    std::vector<Candidate>& near) const
+  {
+    near.resize(found.size());
+    for (std::size_t k = 0; k < found.size(); ++k)
+    {
+      const std::size_t i = found[k].first;
+      near[k] = { All[i], AllNormals[i], Owner[i] };
+    }
+  }
+
+  /// The region function at q from the `count` samples `within` the support (indices into
+  /// `near`, with squared distances), in the order the radius query returned them.
   double regionFrom(std::size_t t,
     const Eigen::Vector3d& q,
-    const std::vector<std::pair<std::size_t, double>>& found) const
+    const Candidate* near,
+    const Neighbour* within,
+    std::size_t count,
+    Scratch& z) const
   {
-    thread_local std::vector<Moments> m;
     const std::size_t T = Tissues.size();
-    m.assign(T, Moments{});
-    thread_local std::vector<double> nearestD2;
-    thread_local std::vector<std::size_t> nearestIndex;
-    nearestD2.assign(T, 1e300);
-    nearestIndex.assign(T, 0);
-    for (const auto& [i, d2] : found)
+    if (z.m.size() != T)
     {
-      const int o = Owner[i];
+      z.m.assign(T, Moments{});
+      z.nearestD2.assign(T, 1e300);
+      z.nearestIndex.assign(T, 0);
+    }
+    Moments* m = z.m.data();
+    double* nearestD2 = z.nearestD2.data();
+    std::uint32_t* nearestIndex = z.nearestIndex.data();
+    z.touched.clear();
+    for (std::size_t j = 0; j < count; ++j)
+    {
+      const std::uint32_t k = within[j].candidate;
+      const double d2 = within[j].d2;
+      const int o = near[k].owner;
+      if (nearestD2[o] == 1e300)
+      {
+        z.touched.push_back(o);
+      }
       if (d2 < nearestD2[o])
       {
         nearestD2[o] = d2;
-        nearestIndex[o] = i;
+        nearestIndex[o] = k;
       }
     }
     // Per tissue, only the sheet nearest to q (see MlsSurface::plane). Positions relative to q.
-    for (const auto& [i, d2] : found)
+    for (std::size_t j = 0; j < count; ++j)
     {
-      const int o = Owner[i];
-      const Eigen::Vector3d& ni = AllNormals[i];
-      if (ni.dot(AllNormals[nearestIndex[o]]) < MlsSurface::SheetCosine)
+      const Candidate& c = near[within[j].candidate];
+      const int o = c.owner;
+      const Eigen::Vector3d& ni = c.normal;
+      if (ni.dot(near[nearestIndex[o]].normal) < MlsSurface::SheetCosine)
       {
         continue;
       }
-      const double wi = wendlandWeight(std::sqrt(d2), H);
-      const Eigen::Vector3d x = All[i] - q;
+      const double wi = wendlandWeight(std::sqrt(within[j].d2), H);
+      const Eigen::Vector3d x = c.position - q;
       Moments& a = m[o];
       a.w += wi;
       a.p += wi * x;
@@ -336,6 +558,12 @@ private:
         others = std::min(others, fs);
       }
     }
+    // Ready for the next point: only the tissues seen here were touched.
+    for (int o : z.touched)
+    {
+      m[o] = Moments{};
+      nearestD2[o] = 1e300;
+    }
     others = std::min(others, -lowest); // the background
     // Outside the field of view everything is background: tissues cut by the image border are
     // capped by its planes.
@@ -354,6 +582,7 @@ private:
   std::vector<Eigen::Vector3d> All, AllNormals;
   std::vector<int> Owner;
   std::unique_ptr<PointCloudIndex> Index;
+  std::unique_ptr<FarFromPoints> AllFar;
   Eigen::Matrix3d ToIndex;
 };
 
@@ -526,8 +755,16 @@ TriangleMesh mlsMesh(const TissuePartition& partition,
   const double reach = 0.5 * labels.geometry.spacing.maxCoeff() + 2.0 * o.resolution;
   mo.blockSize = 4;
   const FieldOfView& view = partition.fieldOfView();
-  mo.blockMayHoldSurface = [&own, &view, reach](const Eigen::Vector3d& c, double r)
-  { return own.nearestDistance(c) <= r + reach || std::abs(view.distance(c)) <= r; };
+  // Most blocks of the box are far from every sample: a coarse grid of the samples says so
+  // without a kD-tree query (the radius the mesher asks about: a block's half-diagonal plus a
+  // grid step, plus the reach).
+  const double blockReach = 0.5 * std::sqrt(3.0) * mo.blockSize * o.resolution + o.resolution;
+  const FarFromPoints ownFar(ts.points, blockReach + reach);
+  mo.blockMayHoldSurface = [&own, &ownFar, &view, reach](const Eigen::Vector3d& c, double r)
+  {
+    return (!ownFar.far(c, r + reach) && own.nearestDistance(c) <= r + reach) ||
+           std::abs(view.distance(c)) <= r;
+  };
   mo.blockFunction = [&](const std::vector<Eigen::Vector3d>& qs, std::vector<double>& values)
   { partition.regionBlock(t, qs, values); };
   return withoutSpeckPieces(
@@ -703,6 +940,7 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
     o.method == ReconstructionMethod::MLS || o.method == ReconstructionMethod::Poisson
       ? filteredSamples(labels, out, o, progress)
       : std::vector<TissueSamples>{};
+  std::map<LabelValue, MeshProperties> propertiesOf; // of the meshes kept, when known
   if (!samples.empty())
   {
     const FieldOfView view(labels.geometry);
@@ -733,7 +971,8 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
       // Poisson instead, on its own. A side cut by the field of view is not a hole: the
       // partition caps it with the image border's planes.
       s.largestHole = largestHole(mls, *samples[t].index, view, o.support);
-      const bool open = !mls.empty() && !computeMeshProperties(mls).closed;
+      const MeshProperties mlsProperties = computeMeshProperties(mls);
+      const bool open = !mls.empty() && !mlsProperties.closed;
       const bool fallBack = open || s.largestHole > o.holeThreshold;
       const std::string why = open ? "the MLS mesh is not closed"
                                    : "hole of " + millimetres(s.largestHole) + " (threshold " +
@@ -750,6 +989,7 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
           s.warnings.push_back("the MLS mesh is kept despite the " + why);
         }
         s.mesh = std::move(mls);
+        propertiesOf[s.label] = mlsProperties;
         s.warnings.insert(s.warnings.end(), mlsWarnings.begin(), mlsWarnings.end());
       }
       s.secondsMeshing = since(t0);
@@ -765,7 +1005,9 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
       }
       continue;
     }
-    const MeshProperties p = computeMeshProperties(s.mesh);
+    const auto known = propertiesOf.find(s.label);
+    const MeshProperties p =
+      known != propertiesOf.end() ? known->second : computeMeshProperties(s.mesh);
     s.closed = p.closed;
     s.components = p.components;
     s.meshVolume = p.signedVolume;
