@@ -4,6 +4,7 @@
 
 #include <vtkSMPTools.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace gravida
@@ -11,18 +12,27 @@ namespace gravida
 
 MlsSurface::MlsSurface(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
   double support, bool sphereFit)
+  : MlsSurface(points, normals, support, sphereFit, std::make_shared<PointCloudIndex>(points))
+{
+}
+
+MlsSurface::MlsSurface(const std::vector<Eigen::Vector3d>& points,
+  const std::vector<Eigen::Vector3d>& normals,
+  double support,
+  bool sphereFit,
+  std::shared_ptr<const PointCloudIndex> index)
   : Points(points)
   , Normals(normals)
   , H(support)
   , SphereFit(sphereFit)
-  , Index(points)
+  , Index(std::move(index))
 {
 }
 
 bool MlsSurface::plane(const Eigen::Vector3d& q, Plane& out, std::ptrdiff_t exclude) const
 {
   thread_local std::vector<std::pair<std::size_t, double>> found;
-  Index.withinRadius(q, H, found);
+  Index->withinRadius(q, H, found);
   return planeFrom(found, out, exclude);
 }
 
@@ -86,7 +96,7 @@ Eigen::Vector3d MlsSurface::project(const Eigen::Vector3d& q, int iterations, do
   for (int it = 0; it < iterations; ++it)
   {
     // One neighbourhood per step, for the plane and the sphere alike.
-    Index.withinRadius(x, H, found);
+    Index->withinRadius(x, H, found);
     if (!planeFrom(found, p))
     {
       break;
@@ -155,12 +165,21 @@ double MlsSurface::implicit(const Eigen::Vector3d& q, bool& supported) const
 std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3d>& points,
   const std::vector<Eigen::Vector3d>& orientation, int k)
 {
+  if (points.empty())
+  {
+    return {};
+  }
+  return estimatePcaNormals(points, orientation, k, PointCloudIndex(points));
+}
+
+std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3d>& points,
+  const std::vector<Eigen::Vector3d>& orientation, int k, const PointCloudIndex& index)
+{
   std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::UnitZ());
   if (points.empty())
   {
     return normals;
   }
-  const PointCloudIndex index(points);
   vtkSMPTools::For(0, static_cast<vtkIdType>(points.size()), [&](vtkIdType b, vtkIdType e) {
     std::vector<std::size_t> idx;
     std::vector<double> d2;
@@ -194,6 +213,14 @@ std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3
 MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals,
   const MlsFilterOptions& o)
 {
+  return filterPointSet(points, normals, o, nullptr);
+}
+
+MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals,
+  const MlsFilterOptions& o, std::shared_ptr<const PointCloudIndex> tree)
+{
+  // `tree` indexes `points` as they are; it is dropped whenever they change. A pass that
+  // removes nothing leaves the points, and its tree serves the next step.
   MlsFilterReport report;
   const double h = o.support;
   // The starting bound: half the support, decreasing quadratically to the threshold.
@@ -203,8 +230,12 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector
     const double s = o.outlierIterations > 1 ? double(o.outlierIterations - 1 - it) / (o.outlierIterations - 1) : 0.0;
     const double bound = o.outlierThreshold + (b0 - o.outlierThreshold) * s * s;
     std::vector<char> keep(points.size(), 1);
+    if (!tree)
     {
-      const MlsSurface mls(points, normals, h);
+      tree = std::make_shared<PointCloudIndex>(points);
+    }
+    {
+      const MlsSurface mls(points, normals, h, false, tree);
       vtkSMPTools::For(0, static_cast<vtkIdType>(points.size()), [&](vtkIdType b, vtkIdType e) {
         MlsSurface::Plane p;
         for (vtkIdType i = b; i < e; ++i)
@@ -221,6 +252,11 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector
         }
       });
     }
+    if (std::all_of(keep.begin(), keep.end(), [](char c) { return c == 1; }))
+    {
+      continue;
+    }
+    tree.reset();
     std::vector<Eigen::Vector3d> np, nn;
     np.reserve(points.size());
     nn.reserve(points.size());
@@ -241,13 +277,20 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector
   }
   // Normals anew after outlier removal, and again after smoothing (seed 001: after each major
   // step).
-  normals = estimatePcaNormals(points, normals, o.normalNeighbours);
+  if (points.empty())
+  {
+    return report;
+  }
+  if (!tree)
+  {
+    tree = std::make_shared<PointCloudIndex>(points);
+  }
+  normals = estimatePcaNormals(points, normals, o.normalNeighbours, *tree);
   // Smoothing: every sample onto the PSS it defines.
-  if (!points.empty())
   {
     std::vector<Eigen::Vector3d> projected(points.size());
     {
-      const MlsSurface mls(points, normals, h, o.sphereFit);
+      const MlsSurface mls(points, normals, h, o.sphereFit, tree);
       vtkSMPTools::For(0, static_cast<vtkIdType>(points.size()), [&](vtkIdType b, vtkIdType e) {
         for (vtkIdType i = b; i < e; ++i)
         {
@@ -255,6 +298,7 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector
         }
       });
     }
+    tree.reset();
     points.swap(projected);
     normals = estimatePcaNormals(points, normals, o.normalNeighbours);
   }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace gravida
@@ -34,6 +35,10 @@ public:
   /// points and normals must outlive the surface; normals are unit and oriented outwards.
   MlsSurface(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
     double support, bool sphereFit = false);
+  /// The same on a kD-tree already built over `points` (shared, so that the steps of the filter
+  /// that see the same points build it once).
+  MlsSurface(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
+    double support, bool sphereFit, std::shared_ptr<const PointCloudIndex> index);
 
   struct Plane
   {
@@ -55,7 +60,7 @@ public:
   /// Samples count in a plane only if their normal is within acos(SheetCosine) of the nearest
   /// sample's: one side of a thin sheet at a time.
   static constexpr double SheetCosine = 0.2;
-  const PointCloudIndex& index() const { return Index; }
+  const PointCloudIndex& index() const { return *Index; }
 
 private:
   /// plane() on the samples `found` within the support of q, as (index, squared distance).
@@ -67,7 +72,7 @@ private:
   const std::vector<Eigen::Vector3d>& Normals;
   double H;
   bool SphereFit;
-  PointCloudIndex Index;
+  std::shared_ptr<const PointCloudIndex> Index;
 };
 
 /// PCA normals: the eigenvector of the smallest eigenvalue of the covariance of the k nearest
@@ -75,6 +80,9 @@ private:
 /// dilated boundary). Parallel.
 std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3d>& points,
   const std::vector<Eigen::Vector3d>& orientation, int k);
+/// The same with a kD-tree already built over `points`.
+std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3d>& points,
+  const std::vector<Eigen::Vector3d>& orientation, int k, const PointCloudIndex& index);
 
 struct MlsFilterOptions
 {
@@ -98,5 +106,9 @@ struct MlsFilterReport
 /// point set surface it defines). Normals are re-estimated after each step.
 MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals,
   const MlsFilterOptions& options);
+/// The same, given a kD-tree built over `points` as they come in (it is not used after the
+/// points change).
+MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals,
+  const MlsFilterOptions& options, std::shared_ptr<const PointCloudIndex> index);
 
 } // namespace gravida
