@@ -165,7 +165,10 @@ public:
     {
       return;
     }
-    Cell = radius / 4.0;
+    // A quarter of the radius, or coarser so that the grid stays within about 16 million cells
+    // (a fine ultrasound grid: h ~ 1 mm over 20 cm), which only makes the test less selective.
+    const Eigen::Vector3d extent = box.size().array() + 4.0 * radius;
+    Cell = std::max(radius / 4.0, std::cbrt(extent.prod() / 16e6));
     Reach = static_cast<int>(std::ceil(radius / Cell)) + 1;
     Lo = box.lo.array() - (Reach + 1) * Cell;
     for (int d = 0; d < 3; ++d)
