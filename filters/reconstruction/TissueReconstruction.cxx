@@ -18,7 +18,6 @@
 #include <vtkWindowedSincPolyDataFilter.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cmath>
@@ -26,7 +25,6 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace gravida
 {
@@ -618,68 +616,40 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
     surfaceOf[s.label] = &s;
     s.secondsSampling += sampling / std::max<std::size_t>(1, active.size());
   }
-  // The interfaces are oriented and filtered in parallel (each is independent; the steps inside
-  // are parallel too, but small interfaces and the kD-tree builds are not), the largest first,
-  // then handed to their tissues in their order, as before.
-  const std::size_t n = interfaces.size();
-  std::vector<std::size_t> raw(n), largestFirst(n);
-  for (std::size_t f = 0; f < n; ++f)
+  int done = 0;
+  for (auto& face : interfaces)
   {
-    raw[f] = interfaces[f].samples.points.size();
-    largestFirst[f] = f;
-  }
-  std::stable_sort(largestFirst.begin(),
-    largestFirst.end(),
-    [&raw](std::size_t a, std::size_t b) { return raw[a] > raw[b]; });
-  std::vector<std::vector<Eigen::Vector3d>> normalsOf(n);
-  std::vector<MlsFilterReport> reportOf(n);
-  std::vector<double> secondsNormalsOf(n, 0.0), secondsFilteringOf(n, 0.0);
-  // Progress from the calling thread only (callers may update a user interface).
-  const std::thread::id caller = std::this_thread::get_id();
-  std::atomic<std::size_t> done{ 0 };
-  reportProgress(progress, 0.0, "filtering samples");
-  vtkSMPTools::For(0,
-    static_cast<vtkIdType>(n),
-    1,
-    [&](vtkIdType b, vtkIdType e)
+    reportProgress(
+      progress, 0.5 * done++ / std::max<std::size_t>(1, interfaces.size()), "filtering samples");
+    auto& pts = face.samples.points;
+    const std::size_t raw = pts.size();
+    for (LabelValue v : { face.lower, face.upper })
     {
-      for (vtkIdType r = b; r < e; ++r)
+      if (surfaceOf.count(v))
       {
-        const std::size_t f = largestFirst[r];
-        auto& pts = interfaces[f].samples.points;
-        auto t = Clock::now();
-        const int k = std::min<int>(o.neighbours, static_cast<int>(pts.size()));
-        // One kD-tree of the raw samples for their normals and the first outlier pass.
-        const auto tree = pts.empty() ? nullptr : std::make_shared<PointCloudIndex>(pts);
-        std::vector<Eigen::Vector3d>& normals = normalsOf[f];
-        if (tree)
-        {
-          normals = estimatePcaNormals(pts, interfaces[f].samples.outward, std::max(k, 3), *tree);
-        }
-        secondsNormalsOf[f] = since(t);
-        t = Clock::now();
-        if (pts.size() >= 16)
-        {
-          MlsFilterOptions fo;
-          fo.support = o.support;
-          fo.outlierThreshold = o.outlierThreshold;
-          fo.normalNeighbours = std::max(k, 3);
-          fo.sphereFit = o.fit == MlsFit::Sphere;
-          reportOf[f] = filterPointSet(pts, normals, fo, tree);
-        }
-        secondsFilteringOf[f] = since(t);
-        const std::size_t finished = ++done;
-        if (std::this_thread::get_id() == caller)
-        {
-          reportProgress(progress, 0.5 * finished / std::max<std::size_t>(1, n), "filtering samples");
-        }
+        surfaceOf[v]->samples += raw;
       }
-    });
-  for (std::size_t f = 0; f < n; ++f)
-  {
-    const InterfaceSamples& face = interfaces[f];
-    const auto& pts = face.samples.points;
-    const auto& normals = normalsOf[f];
+    }
+    t0 = Clock::now();
+    const int k = std::min<int>(o.neighbours, static_cast<int>(pts.size()));
+    // One kD-tree of the raw samples for their normals and the first outlier pass.
+    const auto tree = pts.empty() ? nullptr : std::make_shared<PointCloudIndex>(pts);
+    std::vector<Eigen::Vector3d> normals = tree
+      ? estimatePcaNormals(pts, face.samples.outward, std::max(k, 3), *tree)
+      : std::vector<Eigen::Vector3d>{};
+    const double tNormals = since(t0);
+    t0 = Clock::now();
+    MlsFilterReport fr;
+    if (pts.size() >= 16)
+    {
+      MlsFilterOptions fo;
+      fo.support = o.support;
+      fo.outlierThreshold = o.outlierThreshold;
+      fo.normalNeighbours = std::max(k, 3);
+      fo.sphereFit = o.fit == MlsFit::Sphere;
+      fr = filterPointSet(pts, normals, fo, tree);
+    }
+    const double tFilter = since(t0);
     for (LabelValue v : { face.lower, face.upper })
     {
       if (!surfaceOf.count(v))
@@ -687,11 +657,10 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
         continue; // the background side
       }
       TissueSurface& s = *surfaceOf[v];
-      s.samples += raw[f];
-      s.outliers += reportOf[f].outliers;
-      s.isolated += reportOf[f].isolated;
-      s.secondsNormals += secondsNormalsOf[f];
-      s.secondsFiltering += secondsFilteringOf[f];
+      s.outliers += fr.outliers;
+      s.isolated += fr.isolated;
+      s.secondsNormals += tNormals;
+      s.secondsFiltering += tFilter;
       TissueSamples& ts = byLabel[v];
       ts.label = v;
       const double sign = v == face.lower ? 1.0 : -1.0; // outward from v
