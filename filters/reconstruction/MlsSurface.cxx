@@ -10,8 +10,10 @@
 namespace gravida
 {
 
-MlsSurface::MlsSurface(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
-  double support, bool sphereFit)
+MlsSurface::MlsSurface(const std::vector<Eigen::Vector3d>& points,
+  const std::vector<Eigen::Vector3d>& normals,
+  double support,
+  bool sphereFit)
   : MlsSurface(points, normals, support, sphereFit, std::make_shared<PointCloudIndex>(points))
 {
 }
@@ -173,7 +175,9 @@ std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3
 }
 
 std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3d>& points,
-  const std::vector<Eigen::Vector3d>& orientation, int k, const PointCloudIndex& index)
+  const std::vector<Eigen::Vector3d>& orientation,
+  int k,
+  const PointCloudIndex& index)
 {
   std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::UnitZ());
   if (points.empty())
@@ -216,8 +220,10 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector
   return filterPointSet(points, normals, o, nullptr);
 }
 
-MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals,
-  const MlsFilterOptions& o, std::shared_ptr<const PointCloudIndex> tree)
+MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points,
+  std::vector<Eigen::Vector3d>& normals,
+  const MlsFilterOptions& o,
+  std::shared_ptr<const PointCloudIndex> tree)
 {
   // `tree` indexes `points` as they are; it is dropped whenever they change. A pass that
   // removes nothing leaves the points, and its tree serves the next step.

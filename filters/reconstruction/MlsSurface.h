@@ -37,8 +37,11 @@ public:
     double support, bool sphereFit = false);
   /// The same on a kD-tree already built over `points` (shared, so that the steps of the filter
   /// that see the same points build it once).
-  MlsSurface(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
-    double support, bool sphereFit, std::shared_ptr<const PointCloudIndex> index);
+  MlsSurface(const std::vector<Eigen::Vector3d>& points,
+    const std::vector<Eigen::Vector3d>& normals,
+    double support,
+    bool sphereFit,
+    std::shared_ptr<const PointCloudIndex> index);
 
   struct Plane
   {
@@ -82,7 +85,9 @@ std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3
   const std::vector<Eigen::Vector3d>& orientation, int k);
 /// The same with a kD-tree already built over `points`.
 std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3d>& points,
-  const std::vector<Eigen::Vector3d>& orientation, int k, const PointCloudIndex& index);
+  const std::vector<Eigen::Vector3d>& orientation,
+  int k,
+  const PointCloudIndex& index);
 
 struct MlsFilterOptions
 {
@@ -108,7 +113,9 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector
   const MlsFilterOptions& options);
 /// The same, given a kD-tree built over `points` as they come in (it is not used after the
 /// points change).
-MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals,
-  const MlsFilterOptions& options, std::shared_ptr<const PointCloudIndex> index);
+MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points,
+  std::vector<Eigen::Vector3d>& normals,
+  const MlsFilterOptions& options,
+  std::shared_ptr<const PointCloudIndex> index);
 
 } // namespace gravida

@@ -19,8 +19,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -314,7 +314,7 @@ public:
     Scratch& z = scratch();
     z.near.clear();
     z.within.clear();
-    // Far from every sample (most centres of skipped blocks) the radius query finds nothing.
+    // Far from every sample (the centres of many skipped blocks) the radius query finds nothing.
     if (!AllFar->far(q, H))
     {
       Index->withinRadius(q, H, z.found);
@@ -351,9 +351,8 @@ public:
     gather(z.found, z.near);
     const Candidate* near = z.near.data();
     const std::size_t count = z.near.size();
-    // Each octant of the block scans only the candidates within reach of it (a third of the
-    // block's, for 4^3 blocks), in the same order, so every point finds the same samples in the
-    // same order as a radius query of its own.
+    // Each octant of the block scans only the candidates within reach of it, in the same order,
+    // so every point finds the same samples in the same order as before.
     z.octantOf.resize(qs.size());
     Box3 octants[8];
     for (std::size_t p = 0; p < qs.size(); ++p)
@@ -634,9 +633,9 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
     const int k = std::min<int>(o.neighbours, static_cast<int>(pts.size()));
     // One kD-tree of the raw samples for their normals and the first outlier pass.
     const auto tree = pts.empty() ? nullptr : std::make_shared<PointCloudIndex>(pts);
-    std::vector<Eigen::Vector3d> normals = tree
-      ? estimatePcaNormals(pts, face.samples.outward, std::max(k, 3), *tree)
-      : std::vector<Eigen::Vector3d>{};
+    std::vector<Eigen::Vector3d> normals =
+      tree ? estimatePcaNormals(pts, face.samples.outward, std::max(k, 3), *tree)
+           : std::vector<Eigen::Vector3d>{};
     const double tNormals = since(t0);
     t0 = Clock::now();
     MlsFilterReport fr;
