@@ -249,8 +249,7 @@ TriangleMesh meshImplicitFunction(const std::function<double(const Eigen::Vector
     });
     restoreFoldedTriangles(mesh, linear);
   }
-  const MeshProperties props = computeMeshProperties(mesh);
-  if (props.signedVolume < 0)
+  if (signedVolume(mesh) < 0)
   {
     flipOrientation(mesh);
   }
