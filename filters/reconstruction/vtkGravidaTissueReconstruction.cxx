@@ -26,19 +26,16 @@ vtkStandardNewMacro(vtkGravidaTissueReconstruction)
 
 namespace
 {
-const char* methodName(int m)
+/// The VTK enumeration lists the methods in gravida::ReconstructionMethod's order.
+gravida::ReconstructionMethod methodOf(int m)
 {
-  switch (m)
-  {
-    case vtkGravidaTissueReconstruction::MarchingCubes:
-      return "mc";
-    case vtkGravidaTissueReconstruction::Slicer:
-      return "slicer";
-    case vtkGravidaTissueReconstruction::Poisson:
-      return "poisson";
-    default:
-      return "mls";
-  }
+  using M = gravida::ReconstructionMethod;
+  static_assert(static_cast<int>(M::MLS) == vtkGravidaTissueReconstruction::MLS &&
+      static_cast<int>(M::MarchingCubes) == vtkGravidaTissueReconstruction::MarchingCubes &&
+      static_cast<int>(M::Slicer) == vtkGravidaTissueReconstruction::Slicer &&
+      static_cast<int>(M::Poisson) == vtkGravidaTissueReconstruction::Poisson,
+    "the two enumerations must agree");
+  return static_cast<gravida::ReconstructionMethod>(m);
 }
 
 /// The label map of a VTK image: geometry from origin, spacing and direction matrix; integral
@@ -111,7 +108,7 @@ vtkGravidaTissueReconstruction::~vtkGravidaTissueReconstruction() = default;
 void vtkGravidaTissueReconstruction::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Method: " << methodName(this->Method) << "\n";
+  os << indent << "Method: " << gravida::toString(methodOf(this->Method)) << "\n";
   os << indent << "SphereFit: " << (this->SphereFit ? "on" : "off") << "\n";
   os << indent << "Resolution: " << this->Resolution << "\n";
   os << indent << "Support: " << this->Support << "\n";
@@ -177,7 +174,7 @@ int vtkGravidaTissueReconstruction::RequestData(
       which.push_back(static_cast<gravida::LabelValue>(value));
     }
     gravida::ReconstructionOptions o;
-    o.method = gravida::reconstructionMethod(methodName(this->Method));
+    o.method = methodOf(this->Method);
     o.fit = this->SphereFit ? gravida::MlsFit::Sphere : gravida::MlsFit::Plane;
     o.resolution = this->Resolution;
     o.support = this->Support;
