@@ -6,6 +6,7 @@
 #include "Box3.h"
 #include "CollisionModel.h"
 #include "PelvisSkeleton.h"
+#include "ProgressiveHull.h"
 #include "RigidBehaviour.h"
 #include "RigidMapping.h"
 #include "SceneComponent.h"
@@ -249,6 +250,22 @@ double expectValidCollisionModel(const TriangleMesh& visual,
   return (pc.signedVolume - std::abs(pv.signedVolume)) / std::abs(pv.signedVolume);
 }
 } // namespace
+
+TEST(ProgressiveHull, DecimatesATorusToItsBudgetAndEnclosesIt)
+{
+  // Before any repair: the hull alone keeps the genus and every original vertex inside.
+  const TriangleMesh fine = torus(40, 12, 160, 64);
+  const TriangleMesh coarse = progressiveHull(fine, 800);
+  const MeshProperties p = computeMeshProperties(coarse);
+  EXPECT_LE(coarse.triangles.size(), 800u);
+  EXPECT_TRUE(p.closed);
+  EXPECT_TRUE(p.consistentlyOriented);
+  EXPECT_EQ(p.eulerCharacteristic, computeMeshProperties(fine).eulerCharacteristic);
+  EXPECT_GT(p.signedVolume, computeMeshProperties(fine).signedVolume);
+  EXPECT_EQ(countOutside(coarse, surfacePoints(fine, 0, 1)), 0u);
+  // A tetrahedron's four triangles are the least a closed component can keep.
+  EXPECT_THROW(progressiveHull(fine, 3), std::runtime_error);
+}
 
 TEST(CollisionModel, SphereEnclosedWithBoundedExtraVolume)
 {
