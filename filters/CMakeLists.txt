@@ -11,6 +11,7 @@ add_library(gravida_filters
   phantom/PelvisSkeleton.cxx
   phantom/PhantomImaging.cxx
   ImplicitSurfaceMesher.cxx
+  PartitionMesher.cxx
   MeshVoxelization.cxx
   reconstruction/BoundarySampling.cxx
   reconstruction/MlsSurface.cxx

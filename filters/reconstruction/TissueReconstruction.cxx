@@ -1,9 +1,9 @@
 #include "TissueReconstruction.h"
 
 #include "BoundarySampling.h"
-#include "ImplicitSurfaceMesher.h"
 #include "LabelHistogram.h"
 #include "MlsSurface.h"
+#include "PartitionMesher.h"
 #include "PointCloudIndex.h"
 #include "PoissonSurface.h"
 #include "VtkMeshConversion.h"
@@ -256,6 +256,14 @@ struct TissueSamples
   std::unique_ptr<PointCloudIndex> index;
 };
 
+// The MLS surface lies within half a slice of the face samples (between the staircase treads),
+// and two grid steps more cover the interpolation: points farther than this from every sample
+// of a tissue are not on its surface, and the label map gives their side.
+double surfaceReach(const LabelMap& labels, const ReconstructionOptions& o)
+{
+  return 0.5 * labels.geometry.spacing.maxCoeff() + 2.0 * o.resolution;
+}
+
 // The multi-tissue partition: at q, the MLS function of every tissue with samples within h;
 // tissues without nearby samples take -h inside their voxels and +h outside.
 constexpr double MinWeight = 0.5; // sum of Wendland weights; 1 is one sample at distance 0
@@ -272,10 +280,12 @@ public:
   TissuePartition(const LabelMap& labels,
     const std::vector<TissueSamples>& tissues,
     double h,
+    double reach,
     bool sphereFit)
     : Labels(labels)
     , Tissues(tissues)
     , H(h)
+    , Reach2(reach * reach)
     , SphereFit(sphereFit)
     , View(labels.geometry)
   {
@@ -308,8 +318,9 @@ public:
     return Labels.at(idx[0], idx[1], idx[2]);
   }
 
-  /// Negative inside the region of tissue `t` in the partition.
-  double region(std::size_t t, const Eigen::Vector3d& q) const
+  /// The partition at q: the tissue (its index, or the background: the number of tissues) that
+  /// q belongs to, and the margin over the best competitor.
+  PartitionNode nodeAt(const Eigen::Vector3d& q) const
   {
     Scratch& z = scratch();
     z.near.clear();
@@ -324,15 +335,13 @@ public:
         z.within.push_back({ static_cast<std::uint32_t>(k), z.found[k].second });
       }
     }
-    return regionFrom(t, q, z.near.data(), z.within.data(), z.within.size(), z);
+    return nodeFrom(q, z.near.data(), z.within.data(), z.within.size(), z);
   }
 
-  /// region(t, q) at every point of a small cluster (a block of the marching grid): one kD-tree
+  /// nodeAt(q) at every point of a small cluster (a block of the marching grid): one kD-tree
   /// query gathers the samples within reach of the whole cluster (copied next to each other),
   /// and each point scans that short, contiguous list instead of walking the tree.
-  void regionBlock(std::size_t t,
-    const std::vector<Eigen::Vector3d>& qs,
-    std::vector<double>& values) const
+  void nodeBlock(const std::vector<Eigen::Vector3d>& qs, std::vector<PartitionNode>& values) const
   {
     values.resize(qs.size());
     if (qs.empty())
@@ -416,7 +425,7 @@ public:
             within[found++] = { reachable[k], d2[k] };
           }
         }
-        values[p] = regionFrom(t, qs[p], near, within, found, z);
+        values[p] = nodeFrom(qs[p], near, within, found, z);
       }
     }
   }
@@ -464,10 +473,9 @@ private:
     }
   }
 
-  /// The region function at q from the `count` samples `within` the support (indices into
-  /// `near`, with squared distances), in the order the radius query returned them.
-  double regionFrom(std::size_t t,
-    const Eigen::Vector3d& q,
+  /// The partition at q from the `count` samples `within` the support (indices into `near`,
+  /// with squared distances), in the order the radius query returned them.
+  PartitionNode nodeFrom(const Eigen::Vector3d& q,
     const Candidate* near,
     const Neighbour* within,
     std::size_t count,
@@ -523,7 +531,9 @@ private:
       const Moments& a = m[s];
       // Near the edge of the support a handful of far samples makes an unstable fit (stray
       // sheets): below a minimum total weight the label map decides the side instead.
-      if (a.w >= MinWeight && a.n.squaredNorm() > 1e-24 * a.w * a.w)
+      // Nor is a fit farther than the reach from the tissue's own samples: its surface lies
+      // within half a slice of them, and beyond that the fit only adds stray sheets.
+      if (nearestD2[s] <= Reach2 && a.w >= MinWeight && a.n.squaredNorm() > 1e-24 * a.w * a.w)
       {
         const Eigen::Vector3d P = a.p / a.w, N = a.n / a.w;
         if (SphereFit)
@@ -546,18 +556,29 @@ private:
       return here == Tissues[s].label ? -H : H;
     };
     // The partition: q belongs to the tissue with the lowest f, or to the background (whose
-    // function is minus the lowest f) when every f is positive. Region functions are the
-    // difference to the best competitor, so two tissues that meet get exactly opposite values
-    // and their surfaces coincide instead of crossing.
-    const double own = f(t);
-    double lowest = own, others = 1e300;
+    // function is minus the lowest f) when every f is positive. A tissue's region function is
+    // the difference to its best competitor, so two tissues that meet get exactly opposite
+    // values and their surfaces coincide instead of crossing. With no tissue near, every f is
+    // taken as h (outside all by the label map).
+    std::size_t best = T;
+    double lowest = H, second = 1e300;
+    bool any = false;
     for (std::size_t s = 0; s < T; ++s)
     {
-      if (s != t && (m[s].w > 0 || here == Tissues[s].label))
+      if (m[s].w > 0 || here == Tissues[s].label)
       {
         const double fs = f(s);
-        lowest = std::min(lowest, fs);
-        others = std::min(others, fs);
+        if (!any || fs < lowest)
+        {
+          second = any ? lowest : second;
+          lowest = fs;
+          best = s;
+        }
+        else
+        {
+          second = std::min(second, fs);
+        }
+        any = true;
       }
     }
     // Ready for the next point: only the tissues seen here were touched.
@@ -566,19 +587,31 @@ private:
       m[o] = Moments{};
       nearestD2[o] = 1e300;
     }
-    others = std::min(others, -lowest); // the background
-    // Outside the field of view everything is background: tissues cut by the image border are
-    // capped by its planes.
-    return std::max(own - others, View.distance(q));
+    PartitionNode node;
+    if (lowest < 0)
+    {
+      node.region = static_cast<std::uint16_t>(best);
+      node.margin = static_cast<float>(std::min(second, -lowest) - lowest);
+    }
+    else
+    {
+      node.region = static_cast<std::uint16_t>(T); // the background
+      node.margin = static_cast<float>(2.0 * lowest);
+    }
+    return node;
   }
 
 public:
   const FieldOfView& fieldOfView() const { return View; }
+  /// The samples of every tissue, and their kD-tree.
+  const std::vector<Eigen::Vector3d>& samples() const { return All; }
+  const PointCloudIndex& index() const { return *Index; }
 
 private:
   const LabelMap& Labels;
   const std::vector<TissueSamples>& Tissues;
   double H;
+  double Reach2;
   bool SphereFit;
   FieldOfView View;
   std::vector<Eigen::Vector3d> All, AllNormals;
@@ -737,47 +770,56 @@ TriangleMesh withoutSpeckPieces(TriangleMesh mesh,
   return mesh;
 }
 
-// The MLS mesh of tissue t in the partition, without pieces smaller than a speck.
-TriangleMesh mlsMesh(const TissuePartition& partition,
-  std::size_t t,
-  const TissueSamples& ts,
+// The MLS meshes of every tissue, from one evaluation of the partition on one grid for all of
+// them (PartitionMesher: the meshes of two tissues share their vertices where the tissues meet
+// and cannot cross), without pieces smaller than a speck.
+std::vector<TriangleMesh> mlsMeshes(const TissuePartition& partition,
+  const std::vector<TissueSamples>& tissues,
   const LabelMap& labels,
   const ReconstructionOptions& o,
-  std::vector<std::string>& warnings)
+  std::vector<std::vector<std::string>>& warnings,
+  PartitionMeshReport& report)
 {
   Box3 box;
-  for (const auto& p : ts.points)
+  for (const auto& p : partition.samples())
   {
     box.extend(p);
   }
-  ImplicitMeshOptions mo;
+  PartitionMeshOptions mo;
   mo.spacing = o.resolution;
-  mo.projectionSteps = 0;
-  const PointCloudIndex& own = *ts.index;
-  // The MLS surface lies within half a slice of the face samples (between the staircase
-  // treads): blocks farther than that from every sample hold no surface, and their centre
-  // value has the right sign.
-  const double reach = 0.5 * labels.geometry.spacing.maxCoeff() + 2.0 * o.resolution;
   mo.blockSize = 4;
+  const double reach = surfaceReach(labels, o);
   const FieldOfView& view = partition.fieldOfView();
   // Most blocks of the box are far from every sample: a coarse grid of the samples says so
   // without a kD-tree query (the radius the mesher asks about: a block's half-diagonal plus a
   // grid step, plus the reach).
   const double blockReach = 0.5 * std::sqrt(3.0) * mo.blockSize * o.resolution + o.resolution;
-  const FarFromPoints ownFar(ts.points, blockReach + reach);
-  mo.blockMayHoldSurface = [&own, &ownFar, &view, reach](const Eigen::Vector3d& c, double r)
+  const FarFromPoints allFar(partition.samples(), blockReach + reach);
+  const PointCloudIndex& index = partition.index();
+  mo.blockMayHoldSurface = [&](const Eigen::Vector3d& c, double r)
   {
-    return (!ownFar.far(c, r + reach) && own.nearestDistance(c) <= r + reach) ||
+    return (!allFar.far(c, r + reach) && index.nearestDistance(c) <= r + reach) ||
            std::abs(view.distance(c)) <= r;
   };
-  mo.blockFunction = [&](const std::vector<Eigen::Vector3d>& qs, std::vector<double>& values)
-  { partition.regionBlock(t, qs, values); };
-  return withoutSpeckPieces(
-    meshImplicitFunction(
-      [&](const Eigen::Vector3d& q) { return partition.region(t, q); }, box.padded(o.support), mo),
-    labels,
-    o.speckVoxels,
-    warnings);
+  mo.evaluateBlock = [&](const std::vector<Eigen::Vector3d>& qs, std::vector<PartitionNode>& nodes)
+  { partition.nodeBlock(qs, nodes); };
+  mo.evaluatePoint = [&](const Eigen::Vector3d& q) { return partition.nodeAt(q); };
+  // Outside the field of view everything is background: tissues cut by the image border are
+  // capped by its planes.
+  mo.floor = [&view](const Eigen::Vector3d& q) { return view.distance(q); };
+  std::vector<std::uint16_t> regions(tissues.size());
+  for (std::size_t t = 0; t < tissues.size(); ++t)
+  {
+    regions[t] = static_cast<std::uint16_t>(t);
+  }
+  std::vector<TriangleMesh> meshes =
+    meshPartition(box.padded(o.support), regions, mo, &report);
+  warnings.assign(tissues.size(), {});
+  for (std::size_t t = 0; t < tissues.size(); ++t)
+  {
+    meshes[t] = withoutSpeckPieces(std::move(meshes[t]), labels, o.speckVoxels, warnings[t]);
+  }
+  return meshes;
 }
 
 // The tissue's own Poisson surface; false (with CGAL's complaint as a warning) when it fails.
@@ -952,13 +994,32 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
     // The shared partition is for MLS only: Poisson meshes every tissue on its own.
     const auto partition =
       o.method == ReconstructionMethod::MLS
-        ? std::make_unique<TissuePartition>(labels, samples, o.support, o.fit == MlsFit::Sphere)
+        ? std::make_unique<TissuePartition>(
+            labels, samples, o.support, surfaceReach(labels, o), o.fit == MlsFit::Sphere)
         : nullptr;
+    // MLS: every tissue's mesh from one evaluation of the partition. Its time is shared out
+    // in proportion to the tissues' samples.
+    std::vector<TriangleMesh> mls;
+    std::vector<std::vector<std::string>> mlsWarnings;
+    double secondsPartition = 0;
+    std::size_t allSamples = 0;
+    if (partition)
+    {
+      reportProgress(progress, 0.5, "meshing the partition of all tissues");
+      const auto t0 = Clock::now();
+      PartitionMeshReport report;
+      mls = mlsMeshes(*partition, samples, labels, o, mlsWarnings, report);
+      secondsPartition = since(t0);
+      for (const auto& ts : samples)
+      {
+        allSamples += ts.points.size();
+      }
+    }
     for (std::size_t t = 0; t < samples.size(); ++t)
     {
       TissueSurface& s = surfaceOf(samples[t].label);
       reportProgress(
-        progress, 0.5 + 0.5 * t / samples.size(), "meshing label " + std::to_string(s.label));
+        progress, 0.8 + 0.2 * t / samples.size(), "checking label " + std::to_string(s.label));
       const auto t0 = Clock::now();
       if (!partition)
       {
@@ -969,15 +1030,13 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
         s.secondsMeshing = since(t0);
         continue;
       }
-      std::vector<std::string> mlsWarnings;
-      TriangleMesh mls = mlsMesh(*partition, t, samples[t], labels, o, mlsWarnings);
       // Where the sampling has a hole wider than the threshold (samples lost to filtering),
       // the MLS surface there is only the label map's staircase: the tissue is meshed by
       // Poisson instead, on its own. A side cut by the field of view is not a hole: the
       // partition caps it with the image border's planes.
-      s.largestHole = largestHole(mls, *samples[t].index, view, o.support);
-      const MeshProperties mlsProperties = computeMeshProperties(mls);
-      const bool open = !mls.empty() && !mlsProperties.closed;
+      s.largestHole = largestHole(mls[t], *samples[t].index, view, o.support);
+      const MeshProperties mlsProperties = computeMeshProperties(mls[t]);
+      const bool open = !mls[t].empty() && !mlsProperties.closed;
       const bool fallBack = open || s.largestHole > o.holeThreshold;
       const std::string why = open ? "the MLS mesh is not closed"
                                    : "hole of " + millimetres(s.largestHole) + " (threshold " +
@@ -993,11 +1052,12 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
         {
           s.warnings.push_back("the MLS mesh is kept despite the " + why);
         }
-        s.mesh = std::move(mls);
+        s.mesh = std::move(mls[t]);
         propertiesOf[s.label] = mlsProperties;
-        s.warnings.insert(s.warnings.end(), mlsWarnings.begin(), mlsWarnings.end());
+        s.warnings.insert(s.warnings.end(), mlsWarnings[t].begin(), mlsWarnings[t].end());
       }
-      s.secondsMeshing = since(t0);
+      s.secondsMeshing = since(t0) + secondsPartition * samples[t].points.size() /
+                                       std::max<std::size_t>(1, allSamples);
     }
   }
   for (auto& s : out)

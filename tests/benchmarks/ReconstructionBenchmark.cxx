@@ -1,6 +1,6 @@
 // Accuracy and speed of the reconstruction methods against the phantoms' exact surfaces.
 // Not a test: prints a table (docs/reconstruction.md quotes it). Run:
-//   build/tests/benchmarks/gravida_reconstruction_benchmark [--ga 32] [--noisy] [--only LABEL]
+//   build/tests/benchmarks/gravida_reconstruction_benchmark [--ga 32] [--noisy] [--only LABEL] [--where]
 //     [--method mls --method poisson ...]   (default: mls, poisson, slicer, mc)
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --ga 32 --all --method mls
@@ -52,6 +52,15 @@ std::vector<double> distances(const TriangleMesh& from, vtkPolyData* to)
   return out;
 }
 
+bool printWhere = false; // --where: where each mesh is farthest from the truth and back
+
+void printFarthest(const char* what, const TriangleMesh& m, const std::vector<double>& d)
+{
+  const std::size_t i = std::max_element(d.begin(), d.end()) - d.begin();
+  std::printf("#   farthest %s: %.2f mm at (%.1f, %.1f, %.1f)\n", what, d[i], m.points[i][0], m.points[i][1],
+    m.points[i][2]);
+}
+
 Figures measure(const TriangleMesh& mesh, const TriangleMesh& truth, const UteroFetalPhantom& ph, Tissue t)
 {
   Figures f;
@@ -63,6 +72,11 @@ Figures measure(const TriangleMesh& mesh, const TriangleMesh& truth, const Utero
   auto truthPd = toPolyData(truth);
   auto meshPd = toPolyData(mesh);
   std::vector<double> a = distances(mesh, truthPd), b = distances(truth, meshPd);
+  if (printWhere)
+  {
+    printFarthest("mesh vertex from the truth", mesh, a);
+    printFarthest("truth vertex from the mesh", truth, b);
+  }
   std::vector<double> all = a;
   all.insert(all.end(), b.begin(), b.end());
   double sum = 0;
@@ -165,6 +179,8 @@ int main(int argc, char** argv)
       ga = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--noisy"))
       noisy = true;
+    else if (!std::strcmp(argv[i], "--where"))
+      printWhere = true;
     else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
       only = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--method") && i + 1 < argc)

@@ -1,6 +1,6 @@
 gravida_add_gtest(gravida_filters_tests
   SOURCES GrowthCurvesTest.cxx MeshPropertiesTest.cxx ImplicitShapesTest.cxx
-    ImplicitSurfaceMesherTest.cxx MeshVoxelizationTest.cxx PointCloudIndexTest.cxx reconstruction/ReconstructionTest.cxx
+    ImplicitSurfaceMesherTest.cxx PartitionMesherTest.cxx MeshVoxelizationTest.cxx PointCloudIndexTest.cxx reconstruction/ReconstructionTest.cxx
     reconstruction/PoissonSurfaceTest.cxx reconstruction/vtkGravidaTissueReconstructionTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_filters_tests MODULES ${VTK_LIBRARIES})
@@ -30,3 +30,11 @@ gravida_add_gtest(gravida_registration_tests
   SOURCES registration/LandmarkRegistrationTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_registration_tests MODULES ${VTK_LIBRARIES})
+
+# Every tissue of whole phantoms reconstructed at once: no mesh inside another (about a minute).
+gravida_add_gtest(gravida_nesting_tests
+  SOURCES reconstruction/PhantomNestingTest.cxx
+  LIBS gravida_filters
+  LABEL slow
+  TIMEOUT 900)
+vtk_module_autoinit(TARGETS gravida_nesting_tests MODULES ${VTK_LIBRARIES})

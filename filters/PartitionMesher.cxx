@@ -1,0 +1,729 @@
+#include "PartitionMesher.h"
+
+#include <vtkSMPTools.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+
+namespace gravida
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0)
+{
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// A mesh vertex: 8 x (index of a grid node) + a code. Codes 1, 2 and 4 are the crossings on the
+// node's edges along x, y and z; codes 0, 3, 5, 6 and 7 the extra vertices (apexes, centroids) of
+// the cell whose lowest node it is.
+using Key = std::uint64_t;
+using Triangle = std::array<Key, 3>;
+constexpr std::uint16_t NoRegion = std::numeric_limits<std::uint16_t>::max();
+
+// Insertion sort of a few keys (std::sort on a small array upsets GCC's bounds analysis).
+void sortKeys(Key* keys, int n)
+{
+  for (int i = 1; i < n; ++i)
+  {
+    const Key k = keys[i];
+    int j = i;
+    for (; j > 0 && keys[j - 1] > k; --j)
+    {
+      keys[j] = keys[j - 1];
+    }
+    keys[j] = k;
+  }
+}
+
+// The loops of crossings of one region in one cell (at most 12 crossings).
+struct CellLoops
+{
+  std::uint16_t region = 0;
+  Key keys[12];
+  int start[13];
+  int count = 0, loops = 0;
+  bool pure = true; ///< every loop runs between the region and one other region all along
+};
+
+struct RegionTriangles
+{
+  std::vector<Triangle> triangles;
+  std::vector<std::pair<Key, Eigen::Vector3d>> apexes; ///< the extra vertices: apexes and centroids
+};
+
+// Corners of a cell: bit 0 is +x, bit 1 +y, bit 2 +z. The cell's twelve edges, and its six
+// faces with their corners counter-clockwise seen from outside the cell.
+int offset(int corner, int axis)
+{
+  return (corner >> axis) & 1;
+}
+
+struct CellTables
+{
+  int edgeOf[8][8];
+  int edges[12][2];
+  int faces[6][4];
+  CellTables()
+  {
+    for (auto& row : edgeOf)
+    {
+      std::fill(row, row + 8, -1);
+    }
+    int e = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 8; ++c)
+      {
+        if (!offset(c, a))
+        {
+          edges[e][0] = c;
+          edges[e][1] = c | (1 << a);
+          edgeOf[c][c | (1 << a)] = edgeOf[c | (1 << a)][c] = e++;
+        }
+      }
+    int f = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side, ++f)
+      {
+        const int u = (a + 1) % 3, v = (a + 2) % 3;
+        const int order[4][2] = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 } }; // about +e_a
+        for (int k = 0; k < 4; ++k)
+        {
+          const int q = side ? k : 3 - k;
+          faces[f][k] = (side << a) | (order[q][0] << u) | (order[q][1] << v);
+        }
+      }
+  }
+};
+const CellTables Cell;
+
+class Grid
+{
+public:
+  Grid(const Box3& box, const PartitionMeshOptions& o)
+    : H(o.spacing)
+    , B(std::max(2, o.blockSize))
+    , Clamp(o.clamp > 0 ? o.clamp : 10.0 * o.spacing)
+    , Eps(1e-6 * o.spacing)
+    , Options(o)
+  {
+    // Nodes at integer multiples of the spacing, so that grids of one spacing always align.
+    for (int d = 0; d < 3; ++d)
+    {
+      const double lo = std::floor(box.lo[d] / H) - 1;
+      const double hi = std::ceil(box.hi[d] / H) + 1;
+      First[d] = static_cast<std::int64_t>(lo);
+      N[d] = static_cast<int>(hi - lo) + 1;
+      NB[d] = (N[d] + B - 1) / B;
+    }
+    if (static_cast<double>(N[0]) * N[1] * N[2] > 2e9)
+    {
+      throw std::invalid_argument("the partition grid would have more than 2e9 nodes: "
+                                  "choose a coarser resolution");
+    }
+  }
+
+  Eigen::Vector3d position(double i, double j, double k) const
+  {
+    return H * Eigen::Vector3d(First[0] + i, First[1] + j, First[2] + k);
+  }
+  std::size_t blockIndex(int ib, int jb, int kb) const
+  {
+    return ib + static_cast<std::size_t>(NB[0]) * (jb + static_cast<std::size_t>(NB[1]) * kb);
+  }
+  std::uint64_t nodeIndex(int i, int j, int k) const
+  {
+    return i + static_cast<std::uint64_t>(N[0]) * (j + static_cast<std::uint64_t>(N[1]) * k);
+  }
+
+  void evaluate(PartitionMeshReport& report)
+  {
+    const std::size_t blocks = static_cast<std::size_t>(NB[0]) * NB[1] * NB[2];
+    Slot.assign(blocks, -1);
+    Centre.assign(blocks, Packed{});
+    const double halfDiagonal = 0.5 * std::sqrt(3.0) * B * H;
+    std::vector<char> band(blocks, 0);
+    vtkSMPTools::For(0,
+      NB[2],
+      [&](int kb0, int kb1)
+      {
+        for (int kb = kb0; kb < kb1; ++kb)
+          for (int jb = 0; jb < NB[1]; ++jb)
+            for (int ib = 0; ib < NB[0]; ++ib)
+            {
+              const std::size_t b = blockIndex(ib, jb, kb);
+              const Eigen::Vector3d c = blockCentre(ib, jb, kb);
+              band[b] = Options.blockMayHoldSurface(c, halfDiagonal + H) ? 1 : 0;
+              if (!band[b])
+              {
+                Centre[b] = pack(Options.evaluatePoint(c));
+              }
+            }
+      });
+    std::vector<std::size_t>& banded = Banded;
+    banded.clear();
+    for (std::size_t b = 0; b < blocks; ++b)
+    {
+      if (band[b])
+      {
+        Slot[b] = static_cast<std::int32_t>(banded.size());
+        banded.push_back(b);
+      }
+    }
+    const std::size_t perBlock = static_cast<std::size_t>(B) * B * B;
+    Nodes.assign(banded.size() * perBlock, Packed{});
+    vtkSMPTools::For(0,
+      static_cast<vtkIdType>(banded.size()),
+      [&](vtkIdType s0, vtkIdType s1)
+      {
+        std::vector<Eigen::Vector3d> points;
+        std::vector<PartitionNode> values;
+        for (vtkIdType s = s0; s < s1; ++s)
+        {
+          const std::size_t b = banded[s];
+          const int ib = static_cast<int>(b % NB[0]);
+          const int jb = static_cast<int>((b / NB[0]) % NB[1]);
+          const int kb = static_cast<int>(b / (static_cast<std::size_t>(NB[0]) * NB[1]));
+          points.clear();
+          for (int k = 0; k < B; ++k)
+            for (int j = 0; j < B; ++j)
+              for (int i = 0; i < B; ++i)
+              {
+                points.push_back(position(ib * B + i, jb * B + j, kb * B + k));
+              }
+          values.assign(points.size(), PartitionNode{});
+          Options.evaluateBlock(points, values);
+          for (std::size_t v = 0; v < perBlock; ++v)
+          {
+            Nodes[s * perBlock + v] = pack(values[v]);
+          }
+        }
+      });
+    report.blocks = blocks;
+    report.evaluatedBlocks = banded.size();
+    report.evaluatedNodes = banded.size() * perBlock;
+  }
+
+  double margin(const PartitionNode& n) const { return std::min(static_cast<double>(n.margin), Clamp); }
+
+  PartitionNode node(int i, int j, int k) const
+  {
+    const std::size_t b = blockIndex(i / B, j / B, k / B);
+    const std::int32_t s = Slot[b];
+    if (s < 0)
+    {
+      return unpack(Centre[b]);
+    }
+    return unpack(Nodes[s * static_cast<std::size_t>(B) * B * B + (i % B) +
+                        B * ((j % B) + static_cast<std::size_t>(B) * (k % B))]);
+  }
+
+  // Nodes are kept in four bytes: the margin (at most the clamp) in 2^16 steps (about 0.15 um
+  // for a 1 mm grid), the same for every region that reads it.
+  struct Packed
+  {
+    std::uint16_t region = 0, margin = 0;
+  };
+  Packed pack(const PartitionNode& n) const
+  {
+    const double m = std::clamp(static_cast<double>(n.margin), 0.0, Clamp);
+    return { n.region, static_cast<std::uint16_t>(std::lround(m / Clamp * 65535.0)) };
+  }
+  PartitionNode unpack(const Packed& p) const
+  {
+    return { p.region, static_cast<float>(p.margin * (Clamp / 65535.0)) };
+  }
+
+  // What every region function is raised to at a node: the border of the grid is outside every
+  // region, and the option's floor applies inside.
+  double floorAt(int i, int j, int k) const
+  {
+    if (i == 0 || j == 0 || k == 0 || i == N[0] - 1 || j == N[1] - 1 || k == N[2] - 1)
+    {
+      return H;
+    }
+    return Options.floor ? Options.floor(position(i, j, k)) : -1e300;
+  }
+
+  // Region r's function at a node from the node's region, margin and floor; never zero (values
+  // near zero become +Eps: such a node is outside every region, which keeps the regions apart
+  // and the zero set off the nodes).
+  double value(std::uint16_t r, const PartitionNode& n, double floorValue) const
+  {
+    const double m = margin(n);
+    double g = std::max(n.region == r ? -m : m, floorValue);
+    return g > -Eps ? std::max(g, Eps) : g;
+  }
+
+  // The crossing of region r's zero set on the edge `key`.
+  Eigen::Vector3d crossing(std::uint16_t r, Key key) const
+  {
+    const std::uint64_t lower = key >> 3;
+    const int code = static_cast<int>(key & 7);
+    const int i = static_cast<int>(lower % N[0]);
+    const int j = static_cast<int>((lower / N[0]) % N[1]);
+    const int k = static_cast<int>(lower / (static_cast<std::uint64_t>(N[0]) * N[1]));
+    const int i1 = i + offset(code, 0), j1 = j + offset(code, 1), k1 = k + offset(code, 2);
+    const double ga = value(r, node(i, j, k), floorAt(i, j, k));
+    const double gb = value(r, node(i1, j1, k1), floorAt(i1, j1, k1));
+    const double t = ga / (ga - gb);
+    return position(i + t * (i1 - i), j + t * (j1 - j), k + t * (k1 - k));
+  }
+
+  // The triangles of every region through the cells whose lowest node lies in block (ib, jb, kb).
+  void contourBlock(int ib, int jb, int kb,
+    const std::vector<int>& slotOf,
+    std::vector<RegionTriangles>& out) const
+  {
+    if (quiet(ib, jb, kb))
+    {
+      return;
+    }
+    const int i0 = ib * B, j0 = jb * B, k0 = kb * B;
+    const int ni = std::min(B, N[0] - 1 - i0), nj = std::min(B, N[1] - 1 - j0),
+              nk = std::min(B, N[2] - 1 - k0);
+    if (ni <= 0 || nj <= 0 || nk <= 0)
+    {
+      return;
+    }
+    // The block's nodes and the layer above it: region, margin, floor, and the region each
+    // node is inside of (NoRegion when none).
+    const int L = B + 1;
+    std::vector<PartitionNode> nodes(static_cast<std::size_t>(L) * L * L);
+    std::vector<double> floors(nodes.size());
+    std::vector<std::uint16_t> inside(nodes.size());
+    auto local = [L](int i, int j, int k) { return i + L * (j + L * k); };
+    for (int k = 0; k <= nk; ++k)
+      for (int j = 0; j <= nj; ++j)
+        for (int i = 0; i <= ni; ++i)
+        {
+          const int l = local(i, j, k);
+          nodes[l] = node(i0 + i, j0 + j, k0 + k);
+          floors[l] = floorAt(i0 + i, j0 + j, k0 + k);
+          inside[l] = value(nodes[l].region, nodes[l], floors[l]) < 0 ? nodes[l].region : NoRegion;
+        }
+    std::uint64_t cornerOffset[8];
+    for (int c = 0; c < 8; ++c)
+    {
+      cornerOffset[c] = nodeIndex(offset(c, 0), offset(c, 1), offset(c, 2));
+    }
+    for (int k = 0; k < nk; ++k)
+      for (int j = 0; j < nj; ++j)
+        for (int i = 0; i < ni; ++i)
+        {
+          int corner[8];
+          bool uniform = true;
+          for (int c = 0; c < 8; ++c)
+          {
+            corner[c] = local(i + offset(c, 0), j + offset(c, 1), k + offset(c, 2));
+            uniform = uniform && inside[corner[c]] == inside[corner[0]];
+          }
+          if (uniform)
+          {
+            continue;
+          }
+          const std::uint64_t base = nodeIndex(i0 + i, j0 + j, k0 + k);
+          // The loops of crossings of every region some corner is inside of (meshed or not).
+          CellLoops loops[8];
+          int regionsHere = 0;
+          for (int c = 0; c < 8; ++c)
+          {
+            const std::uint16_t r = inside[corner[c]];
+            bool seen = r == NoRegion;
+            for (int q = 0; q < regionsHere && !seen; ++q)
+            {
+              seen = loops[q].region == r;
+            }
+            if (seen)
+            {
+              continue;
+            }
+            CellLoops& l = loops[regionsHere++];
+            l.region = r;
+            double g[8];
+            std::uint16_t beyond[8]; // what lies at each corner, seen from r
+            for (int q = 0; q < 8; ++q)
+            {
+              g[q] = value(r, nodes[corner[q]], floors[corner[q]]);
+              beyond[q] = inside[corner[q]];
+            }
+            cellLoops(g, beyond, base, cornerOffset, l);
+          }
+          // Where every loop runs between the same two regions all along, the two regions have
+          // the very same loop, and any triangulation of a loop by itself is shared. Otherwise
+          // (three regions, or a region and the void, meet in the cell) every loop is coned
+          // from one apex for the whole cell: each region's part of the cell is then the cone
+          // over its part of the cell's faces, and those are disjoint.
+          bool junction = false;
+          for (int q = 0; q < regionsHere; ++q)
+          {
+            junction = junction || !loops[q].pure;
+          }
+          Eigen::Vector3d apex = Eigen::Vector3d::Zero();
+          if (junction)
+          {
+            apex = cellApex(loops, regionsHere);
+          }
+          for (int q = 0; q < regionsHere; ++q)
+          {
+            const std::uint16_t r = loops[q].region;
+            if (r < slotOf.size() && slotOf[r] >= 0)
+            {
+              emitLoops(loops[q], base, junction, apex, out[slotOf[r]]);
+            }
+          }
+        }
+  }
+
+  int blocks(int d) const { return NB[d]; }
+
+private:
+  Eigen::Vector3d blockCentre(int ib, int jb, int kb) const
+  {
+    const int i0 = ib * B, j0 = jb * B, k0 = kb * B;
+    const int i1 = std::min(N[0], i0 + B), j1 = std::min(N[1], j0 + B), k1 = std::min(N[2], k0 + B);
+    return position(0.5 * (i0 + i1 - 1), 0.5 * (j0 + j1 - 1), 0.5 * (k0 + k1 - 1));
+  }
+
+  // True when the block and its neighbours above are all skipped blocks whose centres lie in
+  // the same region (or in none): no cell whose lowest node is in the block holds a surface.
+  bool quiet(int ib, int jb, int kb) const
+  {
+    int region = -1;
+    for (int c = 0; c < 8; ++c)
+    {
+      const int a = ib + offset(c, 0), b = jb + offset(c, 1), d = kb + offset(c, 2);
+      if (a >= NB[0] || b >= NB[1] || d >= NB[2])
+      {
+        continue;
+      }
+      const std::size_t idx = blockIndex(a, b, d);
+      if (Slot[idx] >= 0)
+      {
+        return false;
+      }
+      const PartitionNode n = unpack(Centre[idx]);
+      const double fl = Options.floor ? Options.floor(blockCentre(a, b, d)) : -1e300;
+      const int here = value(n.region, n, fl) < 0 ? n.region : NoRegion;
+      if (region >= 0 && here != region)
+      {
+        return false;
+      }
+      region = here;
+    }
+    // The grid's border forces every region outside: a block on it is never quiet.
+    return ib > 0 && jb > 0 && kb > 0 && (ib + 1) * B < N[0] - 1 && (jb + 1) * B < N[1] - 1 &&
+           (kb + 1) * B < N[2] - 1;
+  }
+
+  // Marching cubes of one region in one cell, with the ambiguous faces decided by the asymptotic
+  // decider (Nielson & Hamann 1991), whose choices for a function and for its opposite are
+  // opposite: the loops of crossings, outward from the region (counter-clockwise seen from
+  // outside it), and whether each runs between the region and one other all along.
+  void cellLoops(const double* g, const std::uint16_t* beyond, std::uint64_t base,
+    const std::uint64_t* cornerOffset, CellLoops& out) const
+  {
+    int next[12];
+    std::fill(next, next + 12, -1);
+    for (const auto& face : Cell.faces)
+    {
+      int crossing[4], count = 0;
+      bool entry[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        const int a = face[k], b = face[(k + 1) % 4];
+        if ((g[a] < 0) != (g[b] < 0))
+        {
+          entry[count] = g[b] < 0;
+          crossing[count++] = Cell.edgeOf[a][b];
+        }
+      }
+      if (count == 2)
+      {
+        // Counter-clockwise, a segment runs from where the region is entered to where it is left.
+        const int e = entry[0] ? 0 : 1;
+        next[crossing[e]] = crossing[1 - e];
+      }
+      else if (count == 4)
+      {
+        // Corners alternate. The saddle value of the bilinear interpolant, with the diagonals
+        // taken in an order both cells of the face agree on (the one through the face's lowest
+        // node first), so that both compute the same bits.
+        const int lowest = *std::min_element(face, face + 4);
+        const int first = static_cast<int>(std::find(face, face + 4, lowest) - face) % 2;
+        const double a0 = g[face[first]], a1 = g[face[first + 2]];
+        const double b0 = g[face[1 - first]], b1 = g[face[3 - first]];
+        const double num = a0 * a1 - b0 * b1, den = (a0 + a1) - (b0 + b1);
+        // The region joins its two corners through the face when the saddle is inside it; on
+        // a tie, the diagonal through the lowest node is joined.
+        const bool joined = num != 0 ? ((num < 0) != (den < 0)) : g[lowest] < 0;
+        for (int q = 0; q < 4; ++q)
+        {
+          if (entry[q])
+          {
+            next[crossing[q]] = crossing[joined ? (q + 3) % 4 : (q + 1) % 4];
+          }
+        }
+      }
+    }
+    out.count = 0;
+    out.loops = 0;
+    out.pure = true;
+    for (int start = 0; start < 12; ++start)
+    {
+      if (next[start] < 0)
+      {
+        continue;
+      }
+      out.start[out.loops++] = out.count;
+      int other = -1;
+      for (int e = start; next[e] >= 0;)
+      {
+        const int lower = Cell.edges[e][0], upper = Cell.edges[e][1];
+        out.keys[out.count++] = ((base + cornerOffset[lower]) << 3) | static_cast<Key>(lower ^ upper);
+        const int outside = g[lower] < 0 ? upper : lower;
+        if (other >= 0 && other != beyond[outside])
+        {
+          out.pure = false;
+        }
+        other = beyond[outside];
+        const int following = next[e];
+        next[e] = -1;
+        e = following;
+      }
+    }
+    out.start[out.loops] = out.count;
+  }
+
+  // The common apex of a cell where regions meet: the mean of its crossings, each once, summed in
+  // key order (the same point for every region).
+  Eigen::Vector3d cellApex(const CellLoops* loops, int count) const
+  {
+    Key all[8 * 12];
+    int n = 0;
+    for (int q = 0; q < count; ++q)
+    {
+      std::copy(loops[q].keys, loops[q].keys + loops[q].count, all + n);
+      n += loops[q].count;
+    }
+    sortKeys(all, n);
+    n = static_cast<int>(std::unique(all, all + n) - all);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int k = 0; k < n; ++k)
+    {
+      // Every region that crosses an edge crosses it at the same point: take the first.
+      sum += crossingOf(loops, count, all[k]);
+    }
+    return sum / std::max(1, n);
+  }
+
+  Eigen::Vector3d crossingOf(const CellLoops* loops, int count, Key key) const
+  {
+    for (int q = 0; q < count; ++q)
+    {
+      if (std::find(loops[q].keys, loops[q].keys + loops[q].count, key) != loops[q].keys + loops[q].count)
+      {
+        return crossing(loops[q].region, key);
+      }
+    }
+    return Eigen::Vector3d::Zero();
+  }
+
+  // Triangles of a region's loops (in order, outward). In a junction cell every loop is fanned
+  // from the cell's apex (one apex vertex per loop, all at one point). Elsewhere: a triangle; a
+  // quad split at its vertex of lowest key; a larger loop fanned from its centroid (the mean of
+  // its crossings summed in key order; a fan from one of its vertices could reuse a diagonal
+  // that the neighbouring cell uses too, which makes an edge of four triangles). Either way the
+  // triangles depend only on the loop, its direction and the cell, so two regions with one loop
+  // get the same triangles.
+  void emitLoops(const CellLoops& l, std::uint64_t base, bool junction,
+    const Eigen::Vector3d& apex, RegionTriangles& out) const
+  {
+    // Codes 0, 3, 5, 6 and 7 are no edge of marching cubes: keys for the extra vertices of up
+    // to five loops per region and cell.
+    static constexpr Key Codes[5] = { 0, 3, 5, 6, 7 };
+    int extra = 0;
+    for (int q = 0; q < l.loops; ++q)
+    {
+      const Key* loop = l.keys + l.start[q];
+      const int n = l.start[q + 1] - l.start[q];
+      if (n < 3)
+      {
+        continue;
+      }
+      if (!junction && n <= 4)
+      {
+        const int m = static_cast<int>(std::min_element(loop, loop + n) - loop);
+        for (int k = 1; k + 1 < n; ++k)
+        {
+          out.triangles.push_back({ loop[m], loop[(m + k) % n], loop[(m + k + 1) % n] });
+        }
+        continue;
+      }
+      Eigen::Vector3d centre = apex;
+      if (!junction)
+      {
+        Key sorted[12];
+        std::copy(loop, loop + n, sorted);
+        sortKeys(sorted, n);
+        centre.setZero();
+        for (int k = 0; k < n; ++k)
+        {
+          centre += crossing(l.region, sorted[k]);
+        }
+        centre /= n;
+      }
+      const Key key = (base << 3) | Codes[std::min(extra++, 4)];
+      out.apexes.push_back({ key, centre });
+      for (int k = 0; k < n; ++k)
+      {
+        out.triangles.push_back({ key, loop[k], loop[(k + 1) % n] });
+      }
+    }
+  }
+
+  double H;
+  int B;
+  double Clamp, Eps;
+  const PartitionMeshOptions& Options;
+  std::int64_t First[3] = { 0, 0, 0 };
+  int N[3] = { 0, 0, 0 }, NB[3] = { 0, 0, 0 };
+  std::vector<std::int32_t> Slot; ///< per block: its place in Nodes, or -1 (skipped)
+  std::vector<Packed> Centre;
+  std::vector<Packed> Nodes;
+  std::vector<std::size_t> Banded;     ///< the blocks evaluated node by node, in slot order
+};
+} // namespace
+
+std::vector<TriangleMesh> meshPartition(const Box3& box,
+  const std::vector<std::uint16_t>& regions,
+  const PartitionMeshOptions& options,
+  PartitionMeshReport* report,
+  const ProgressCallback& progress)
+{
+  if (!(options.spacing > 0) || !options.blockMayHoldSurface || !options.evaluateBlock ||
+      !options.evaluatePoint)
+  {
+    throw std::invalid_argument(
+      "meshPartition needs a positive spacing, a band test and both evaluation functions");
+  }
+  std::vector<TriangleMesh> meshes(regions.size());
+  if (!box.valid() || regions.empty())
+  {
+    return meshes;
+  }
+  PartitionMeshReport r;
+  auto t0 = Clock::now();
+  reportProgress(progress, 0.0, "evaluating the partition");
+  Grid grid(box, options);
+  grid.evaluate(r);
+  r.secondsEvaluating = since(t0);
+  t0 = Clock::now();
+  reportProgress(progress, 0.7, "contouring");
+  std::vector<int> slotOf;
+  for (std::size_t s = 0; s < regions.size(); ++s)
+  {
+    if (regions[s] >= slotOf.size())
+    {
+      slotOf.resize(regions[s] + 1, -1);
+    }
+    slotOf[regions[s]] = static_cast<int>(s);
+  }
+  // Triangles per slab of blocks, joined in slab order: the same meshes on every run.
+  std::vector<std::vector<RegionTriangles>> slabs(grid.blocks(2));
+  vtkSMPTools::For(0,
+    grid.blocks(2),
+    [&](int kb0, int kb1)
+    {
+      for (int kb = kb0; kb < kb1; ++kb)
+      {
+        slabs[kb].assign(regions.size(), {});
+        for (int jb = 0; jb < grid.blocks(1); ++jb)
+          for (int ib = 0; ib < grid.blocks(0); ++ib)
+          {
+            grid.contourBlock(ib, jb, kb, slotOf, slabs[kb]);
+          }
+      }
+    });
+  // One region at a time, releasing its triangles as it goes (memory), each step in parallel.
+  for (std::size_t s = 0; s < regions.size(); ++s)
+  {
+    std::vector<Key> keys;
+    std::vector<std::pair<Key, Eigen::Vector3d>> apexes;
+    std::size_t triangles = 0;
+    for (const auto& slab : slabs)
+    {
+      triangles += slab[s].triangles.size();
+    }
+    keys.reserve(3 * triangles);
+    for (auto& slab : slabs)
+    {
+      for (const Triangle& t : slab[s].triangles)
+      {
+        keys.insert(keys.end(), t.begin(), t.end());
+      }
+      apexes.insert(apexes.end(), slab[s].apexes.begin(), slab[s].apexes.end());
+      slab[s] = RegionTriangles{};
+    }
+    std::sort(apexes.begin(),
+      apexes.end(),
+      [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<Key> vertices = keys;
+    vtkSMPTools::Sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    TriangleMesh& mesh = meshes[s];
+    mesh.points.resize(vertices.size());
+    mesh.triangles.resize(keys.size() / 3);
+    vtkSMPTools::For(0,
+      static_cast<vtkIdType>(vertices.size()),
+      [&](vtkIdType v0, vtkIdType v1)
+      {
+        for (vtkIdType v = v0; v < v1; ++v)
+        {
+          const Key key = vertices[v];
+          const int code = static_cast<int>(key & 7);
+          if (code == 1 || code == 2 || code == 4)
+          {
+            mesh.points[v] = grid.crossing(regions[s], key);
+          }
+          else
+          {
+            mesh.points[v] = std::lower_bound(apexes.begin(),
+              apexes.end(),
+              key,
+              [](const auto& c, Key k) { return c.first < k; })
+                               ->second;
+          }
+        }
+      });
+    vtkSMPTools::For(0,
+      static_cast<vtkIdType>(mesh.triangles.size()),
+      [&](vtkIdType t0_, vtkIdType t1_)
+      {
+        for (vtkIdType t = t0_; t < t1_; ++t)
+        {
+          for (int c = 0; c < 3; ++c)
+          {
+            mesh.triangles[t][c] = static_cast<int>(
+              std::lower_bound(vertices.begin(), vertices.end(), keys[3 * t + c]) -
+              vertices.begin());
+          }
+        }
+      });
+  }
+  r.secondsContouring = since(t0);
+  if (report)
+  {
+    *report = r;
+  }
+  reportProgress(progress, 1.0, "done");
+  return meshes;
+}
+
+} // namespace gravida

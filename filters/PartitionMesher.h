@@ -1,0 +1,75 @@
+// Meshes a partition of space into regions (tissues), all regions at once, so that the meshes of
+// two regions coincide where they meet and never overlap.
+//
+// Every node of one regular grid is evaluated once: it belongs to one region, with a margin
+// m >= 0 (how much better that region's competition value is than the best competitor's). The
+// region function of r is -m at the nodes of r and +m at every other node (optionally raised to
+// a floor, such as the signed distance to a field of view), and each region's surface is its
+// zero set by marching cubes. Where two regions meet, their functions are exactly opposite, so
+// the crossings on the grid edges are the same points; an ambiguous face is decided by the
+// asymptotic decider, which decides a function and its opposite oppositely, and every loop of
+// crossings is triangulated in a way that depends on the loop alone. So the meshes of two
+// regions that meet share their vertices and triangles there instead of crossing each other
+// (marching cubes with a fixed case table decides an ambiguous face of a region and of its
+// complement alike, and the two meshes then overlap by a fraction of a cell). Meshes are closed,
+// manifold (no node value is zero) and outward-oriented.
+//
+// Only blocks that may hold a surface are evaluated node by node (a narrow band); the other
+// blocks take the value at their centre.
+#pragma once
+
+#include "Box3.h"
+#include "Progress.h"
+#include "TriangleMesh.h"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace gravida
+{
+
+/// A grid node's place in the partition: the region it belongs to, and the margin (>= 0) of that
+/// region over the best competitor, a signed-distance-like value in mm.
+struct PartitionNode
+{
+  std::uint16_t region = 0;
+  float margin = 0;
+};
+
+struct PartitionMeshOptions
+{
+  double spacing = 1.0; ///< grid step (mm); the grid's nodes are at integer multiples of it
+  int blockSize = 4;    ///< nodes per block edge for the narrow-band test
+  /// Whether a block (centre, half-diagonal) may hold a surface; the nodes of other blocks take
+  /// the value at the block's centre, which must then be right for every node of the block.
+  std::function<bool(const Eigen::Vector3d& centre, double halfDiagonal)> blockMayHoldSurface;
+  /// The nodes of a block that may hold a surface, `nodes[i]` for `points[i]` (one call per block,
+  /// so that it can gather once what the block needs).
+  std::function<void(const std::vector<Eigen::Vector3d>& points, std::vector<PartitionNode>& nodes)>
+    evaluateBlock;
+  /// One point: the centres of the other blocks.
+  std::function<PartitionNode(const Eigen::Vector3d& point)> evaluatePoint;
+  /// Optional: every region function is at least this (e.g. the signed distance to the field of
+  /// view, positive outside it, so that regions cut by it are capped by its planes).
+  std::function<double(const Eigen::Vector3d& point)> floor;
+  /// Margins are clamped to this (mm) before interpolation; 0: 10 x spacing.
+  double clamp = 0;
+};
+
+struct PartitionMeshReport
+{
+  std::size_t blocks = 0, evaluatedBlocks = 0, evaluatedNodes = 0;
+  double secondsEvaluating = 0, secondsContouring = 0;
+};
+
+/// Meshes each region of `regions` (a mesh per entry, empty when the region has no node) over
+/// the grid of `options.spacing` that covers `box`: the box must hold every region to mesh with
+/// a margin of one step (the grid's border is outside every region, so all surfaces close).
+std::vector<TriangleMesh> meshPartition(const Box3& box,
+  const std::vector<std::uint16_t>& regions,
+  const PartitionMeshOptions& options,
+  PartitionMeshReport* report = nullptr,
+  const ProgressCallback& progress = {});
+
+} // namespace gravida

@@ -1,0 +1,267 @@
+// The partition mesher against a partition known in closed form: a ball of radius 9 split by the
+// plane x = 0.3 into two halves, with a small ball of radius 3 across the plane (triple lines
+// where three regions and the background meet). The truth: every mesh closed, manifold and
+// outward; volumes as the closed forms give them; and no vertex of one region inside another
+// region's mesh, while the meshes of two regions share their vertices along the common surface.
+#include "PartitionMesher.h"
+
+#include "deformation/TriangleMeshDistance.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+using namespace gravida;
+
+namespace
+{
+const Eigen::Vector3d SmallCentre(0.4, -0.7, 3.5);
+constexpr double Big = 9, Small = 3, Plane = 0.3;
+
+// Region 0 background, 1 the half ball x < 0.3, 2 the half ball x > 0.3, 3 the small ball; the
+// margin is the distance to the nearest boundary of the region (1-Lipschitz).
+PartitionNode truth(const Eigen::Vector3d& p)
+{
+  const double dSmall = (p - SmallCentre).norm() - Small;
+  const double dBig = p.norm() - Big;
+  const double dPlane = p.x() - Plane;
+  PartitionNode n;
+  if (dSmall < 0)
+  {
+    n.region = 3;
+    n.margin = static_cast<float>(-dSmall);
+  }
+  else if (dBig < 0)
+  {
+    n.region = dPlane < 0 ? 1 : 2;
+    n.margin = static_cast<float>(std::min({ -dBig, std::abs(dPlane), dSmall }));
+  }
+  else
+  {
+    n.region = 0;
+    n.margin = static_cast<float>(std::min(dBig, std::max(dSmall, 0.0)));
+  }
+  return n;
+}
+
+PartitionMeshOptions options(double spacing)
+{
+  PartitionMeshOptions o;
+  o.spacing = spacing;
+  o.evaluatePoint = truth;
+  o.evaluateBlock = [](const std::vector<Eigen::Vector3d>& points, std::vector<PartitionNode>& nodes)
+  {
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+      nodes[i] = truth(points[i]);
+    }
+  };
+  // A block whose centre is farther from every boundary than its half-diagonal holds none.
+  o.blockMayHoldSurface = [](const Eigen::Vector3d& c, double halfDiagonal)
+  { return truth(c).margin <= halfDiagonal; };
+  return o;
+}
+
+const Box3 Bounds{ Eigen::Vector3d(-14, -14, -14), Eigen::Vector3d(14, 14, 14) };
+
+// Vertices of `a` farther than `tolerance` inside the closed mesh `b`.
+std::size_t verticesInside(const TriangleMesh& a, const TriangleMesh& b, double tolerance)
+{
+  const TriangleMeshDistance distance(b);
+  std::size_t n = 0;
+  for (const auto& p : a.points)
+  {
+    n += distance.signedDistance(p) < -tolerance ? 1 : 0;
+  }
+  return n;
+}
+
+std::size_t sharedVertices(const TriangleMesh& a, const TriangleMesh& b)
+{
+  auto key = [](const Eigen::Vector3d& p) { return std::array<double, 3>{ p[0], p[1], p[2] }; };
+  std::map<std::array<double, 3>, int> in;
+  for (const auto& p : b.points)
+  {
+    in[key(p)] = 1;
+  }
+  std::size_t n = 0;
+  for (const auto& p : a.points)
+  {
+    n += in.count(key(p));
+  }
+  return n;
+}
+} // namespace
+
+TEST(PartitionMesher, MeshesEveryRegionClosedWithTheRightVolume)
+{
+  PartitionMeshReport report;
+  const auto meshes = meshPartition(Bounds, { 1, 2, 3 }, options(0.5), &report);
+  ASSERT_EQ(meshes.size(), 3u);
+  const double pi = std::acos(-1.0);
+  const double smallBall = 4.0 / 3.0 * pi * std::pow(Small, 3);
+  const double bigBall = 4.0 / 3.0 * pi * std::pow(Big, 3);
+  double total = 0;
+  for (const auto& m : meshes)
+  {
+    const MeshProperties p = computeMeshProperties(m);
+    EXPECT_TRUE(p.closed);
+    EXPECT_EQ(p.boundaryEdges, 0u);
+    EXPECT_EQ(p.nonManifoldEdges, 0u);
+    EXPECT_EQ(p.nonManifoldVertices, 0u);
+    EXPECT_EQ(p.inconsistentEdges, 0u);
+    EXPECT_EQ(p.components, 1u);
+    EXPECT_GT(p.signedVolume, 0); // outward
+    total += p.signedVolume;
+  }
+  EXPECT_NEAR(computeMeshProperties(meshes[2]).signedVolume, smallBall, 0.02 * smallBall);
+  // The triple lines lose a little (each region stops short of the others there): within 1 %.
+  EXPECT_NEAR(total, bigBall, 0.01 * bigBall);
+  EXPECT_GT(report.evaluatedBlocks, 0u);
+  EXPECT_LT(report.evaluatedBlocks, report.blocks / 2); // a narrow band, not the whole box
+}
+
+TEST(PartitionMesher, RegionsShareTheirInterfacesAndNeverOverlap)
+{
+  const auto meshes = meshPartition(Bounds, { 1, 2, 3 }, options(0.5));
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+    {
+      if (a != b)
+      {
+        EXPECT_EQ(verticesInside(meshes[a], meshes[b], 1e-9), 0u) << "region " << a + 1
+                                                                    << " inside region " << b + 1;
+      }
+    }
+  // The two halves meet on a disc of about pi (81 - 0.09) mm^2 (less the small ball's part):
+  // hundreds of vertices there are vertices of both meshes, to the last bit.
+  EXPECT_GT(sharedVertices(meshes[0], meshes[1]), 300u);
+  EXPECT_GT(sharedVertices(meshes[0], meshes[2]), 100u);
+  EXPECT_GT(sharedVertices(meshes[1], meshes[2]), 100u);
+}
+
+TEST(PartitionMesher, TheFloorCapsRegionsAndTheResultIsTheSameEveryRun)
+{
+  PartitionMeshOptions o = options(0.5);
+  o.floor = [](const Eigen::Vector3d& p) { return p.x() - 6.0; }; // nothing beyond x = 6
+  const auto blockMayHold = o.blockMayHoldSurface;
+  o.blockMayHoldSurface = [blockMayHold](const Eigen::Vector3d& c, double r)
+  { return blockMayHold(c, r) || std::abs(c.x() - 6.0) <= r; };
+  const auto meshes = meshPartition(Bounds, { 2 }, o);
+  ASSERT_EQ(meshes.size(), 1u);
+  const MeshProperties p = computeMeshProperties(meshes[0]);
+  EXPECT_TRUE(p.closed);
+  EXPECT_EQ(p.inconsistentEdges, 0u);
+  EXPECT_LE(p.boundsMax.x(), 6.0 + 1e-9);
+  EXPECT_GT(p.boundsMax.x(), 6.0 - 1e-5); // values near zero are nudged by 1e-6 steps
+  // Half ball between x = 0.3 and 6 without the small ball's part: positive and below the half
+  // ball's volume.
+  EXPECT_GT(p.signedVolume, 0);
+  EXPECT_LT(p.signedVolume, 0.5 * 4.0 / 3.0 * std::acos(-1.0) * 729);
+  const auto again = meshPartition(Bounds, { 2 }, o);
+  ASSERT_EQ(again[0].points.size(), meshes[0].points.size());
+  EXPECT_TRUE(std::equal(again[0].points.begin(), again[0].points.end(), meshes[0].points.begin()));
+  EXPECT_EQ(again[0].triangles, meshes[0].triangles);
+}
+
+TEST(PartitionMesher, ARegionWithoutNodesHasAnEmptyMesh)
+{
+  const auto meshes = meshPartition(Bounds, { 7, 3 }, options(0.5));
+  ASSERT_EQ(meshes.size(), 2u);
+  EXPECT_TRUE(meshes[0].empty());
+  EXPECT_FALSE(meshes[1].empty());
+  EXPECT_THROW(meshPartition(Bounds, { 3 }, PartitionMeshOptions{}), std::invalid_argument);
+}
+
+
+// Voronoi cells of random seeds inside a ball: many lines and points where three or four regions
+// meet, and ambiguous faces everywhere (the margin is the distance to the nearest bisector).
+TEST(PartitionMesher, VoronoiCellsNeverOverlap)
+{
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> u(-7, 7);
+  std::vector<Eigen::Vector3d> seeds;
+  while (seeds.size() < 12)
+  {
+    const Eigen::Vector3d p(u(random), u(random), u(random));
+    if (p.norm() < 7)
+    {
+      seeds.push_back(p);
+    }
+  }
+  auto voronoi = [&seeds](const Eigen::Vector3d& p)
+  {
+    double d1 = 1e300, d2 = 1e300;
+    int nearest = 0;
+    for (std::size_t s = 0; s < seeds.size(); ++s)
+    {
+      const double d = (p - seeds[s]).norm();
+      if (d < d1)
+      {
+        d2 = d1;
+        d1 = d;
+        nearest = static_cast<int>(s);
+      }
+      else
+      {
+        d2 = std::min(d2, d);
+      }
+    }
+    const double ball = p.norm() - 8;
+    PartitionNode n;
+    if (ball > 0)
+    {
+      n.region = 0;
+      n.margin = static_cast<float>(ball);
+    }
+    else
+    {
+      n.region = static_cast<std::uint16_t>(nearest + 1);
+      n.margin = static_cast<float>(std::min(0.5 * (d2 - d1), -ball));
+    }
+    return n;
+  };
+  std::vector<std::uint16_t> regions;
+  for (std::uint16_t r = 1; r <= seeds.size(); ++r)
+  {
+    regions.push_back(r);
+  }
+  for (double spacing : { 0.45, 0.7 })
+  {
+    PartitionMeshOptions o;
+    o.spacing = spacing;
+    o.evaluatePoint = voronoi;
+    o.evaluateBlock = [&voronoi](const std::vector<Eigen::Vector3d>& points, std::vector<PartitionNode>& nodes)
+    {
+      for (std::size_t i = 0; i < points.size(); ++i)
+      {
+        nodes[i] = voronoi(points[i]);
+      }
+    };
+    o.blockMayHoldSurface = [&voronoi](const Eigen::Vector3d& c, double r) { return voronoi(c).margin <= r; };
+    const auto meshes = meshPartition(Box3{ Eigen::Vector3d(-9, -9, -9), Eigen::Vector3d(9, 9, 9) }, regions, o);
+    double total = 0;
+    for (std::size_t a = 0; a < meshes.size(); ++a)
+    {
+      const MeshProperties p = computeMeshProperties(meshes[a]);
+      EXPECT_TRUE(p.closed) << "region " << a + 1;
+      EXPECT_EQ(p.nonManifoldVertices, 0u) << "region " << a + 1;
+      EXPECT_EQ(p.inconsistentEdges, 0u) << "region " << a + 1;
+      total += p.signedVolume;
+      for (std::size_t b = 0; b < meshes.size(); ++b)
+      {
+        if (a != b)
+        {
+          EXPECT_EQ(verticesInside(meshes[a], meshes[b], 1e-9), 0u)
+            << "region " << a + 1 << " inside region " << b + 1 << " at spacing " << spacing;
+        }
+      }
+    }
+    // The cells fill the ball but for slivers along the lines where three of them meet.
+    const double ball = 4.0 / 3.0 * std::acos(-1.0) * 512;
+    EXPECT_NEAR(total, ball, 0.03 * ball) << "spacing " << spacing;
+  }
+}
