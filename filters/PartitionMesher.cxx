@@ -210,6 +210,11 @@ public:
     report.evaluatedNodes = banded.size() * perBlock;
   }
 
+  int rank(std::uint16_t region) const
+  {
+    return region < Options.joinRank.size() ? Options.joinRank[region] : -1;
+  }
+
   double margin(const PartitionNode& n) const { return std::min(static_cast<double>(n.margin), Clamp); }
 
   PartitionNode node(int i, int j, int k) const
@@ -460,9 +465,20 @@ private:
         const double a0 = g[face[first]], a1 = g[face[first + 2]];
         const double b0 = g[face[1 - first]], b1 = g[face[3 - first]];
         const double num = a0 * a1 - b0 * b1, den = (a0 + a1) - (b0 + b1);
-        // The region joins its two corners through the face when the saddle is inside it; on
-        // a tie, the diagonal through the lowest node is joined.
-        const bool joined = num != 0 ? ((num < 0) != (den < 0)) : g[lowest] < 0;
+        // With ranks, the region joins its two corners through the face when it outranks what
+        // lies on the other diagonal (the choice of that region is then the opposite). Without,
+        // it joins them when the saddle is inside it; on a tie, the diagonal through the lowest
+        // node is joined.
+        bool joined = num != 0 ? ((num < 0) != (den < 0)) : g[lowest] < 0;
+        if (!Options.joinRank.empty())
+        {
+          const int own = rank(out.region);
+          joined = own > rank(beyond[face[1 - first]]) && own > rank(beyond[face[3 - first]]);
+          if (g[face[first]] >= 0) // the region's corners are the other diagonal
+          {
+            joined = own > rank(beyond[face[first]]) && own > rank(beyond[face[first + 2]]);
+          }
+        }
         for (int q = 0; q < 4; ++q)
         {
           if (entry[q])

@@ -53,6 +53,12 @@ struct PartitionMeshOptions
   /// Optional: every region function is at least this (e.g. the signed distance to the field of
   /// view, positive outside it, so that regions cut by it are capped by its planes).
   std::function<double(const Eigen::Vector3d& point)> floor;
+  /// Optional, per region id: on a face whose diagonals belong to different regions (marching
+  /// cubes' ambiguous face), the region of higher rank keeps its two corners joined through the
+  /// face and the other is split (regions without a rank, and nodes of no region, rank lowest).
+  /// Ranking thin tissues above the ones around them keeps them in one piece. Empty: the
+  /// asymptotic decider chooses, by the saddle of the bilinear interpolant.
+  std::vector<int> joinRank;
   /// Margins are clamped to this (mm) before interpolation; 0: 10 x spacing.
   double clamp = 0;
 };

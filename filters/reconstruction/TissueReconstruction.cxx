@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <iomanip>
 #include <map>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -811,6 +812,20 @@ std::vector<TriangleMesh> mlsMeshes(const TissuePartition& partition,
   for (std::size_t t = 0; t < tissues.size(); ++t)
   {
     regions[t] = static_cast<std::uint16_t>(t);
+  }
+  // Where marching cubes must choose which of two tissues stays joined through a cell face, the
+  // one with fewer samples (the smaller, thinner one: a limb in fluid, a vessel in an organ)
+  // does; the background ranks below every tissue.
+  std::vector<std::size_t> order(tissues.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(),
+    order.end(),
+    [&tissues](std::size_t a, std::size_t b)
+    { return tissues[a].points.size() > tissues[b].points.size(); });
+  mo.joinRank.assign(tissues.size(), 0);
+  for (std::size_t r = 0; r < order.size(); ++r)
+  {
+    mo.joinRank[order[r]] = static_cast<int>(r);
   }
   std::vector<TriangleMesh> meshes =
     meshPartition(box.padded(o.support), regions, mo, &report);

@@ -16,6 +16,8 @@
 #include <vtkImplicitPolyDataDistance.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataNormals.h>
+
+#include <numeric>
 #include <vtkPointData.h>
 #include <vtkDataArray.h>
 
@@ -57,8 +59,51 @@ bool printWhere = false; // --where: where each mesh is farthest from the truth 
 void printFarthest(const char* what, const TriangleMesh& m, const std::vector<double>& d)
 {
   const std::size_t i = std::max_element(d.begin(), d.end()) - d.begin();
-  std::printf("#   farthest %s: %.2f mm at (%.1f, %.1f, %.1f)\n", what, d[i], m.points[i][0], m.points[i][1],
-    m.points[i][2]);
+  // The connected piece of the mesh that vertex is on: its triangles and enclosed volume.
+  std::vector<int> parent(m.points.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&parent](int v)
+  {
+    while (parent[v] != v)
+    {
+      v = parent[v] = parent[parent[v]];
+    }
+    return v;
+  };
+  for (const auto& t : m.triangles)
+  {
+    parent[find(t[1])] = find(t[0]);
+    parent[find(t[2])] = find(t[0]);
+  }
+  const int piece = find(static_cast<int>(i));
+  std::size_t triangles = 0;
+  double volume = 0;
+  for (const auto& t : m.triangles)
+  {
+    if (find(t[0]) == piece)
+    {
+      ++triangles;
+      volume += m.points[t[0]].dot(m.points[t[1]].cross(m.points[t[2]])) / 6.0;
+    }
+  }
+  std::printf("#   farthest %s: %.2f mm at (%.1f, %.1f, %.1f), on a piece of %zu triangles, %.1f mm^3\n", what,
+    d[i], m.points[i][0], m.points[i][1], m.points[i][2], triangles, volume);
+  std::map<int, std::pair<double, Eigen::Vector3d>> pieces;
+  for (const auto& t : m.triangles)
+  {
+    auto& p = pieces[find(t[0])];
+    p.first += m.points[t[0]].dot(m.points[t[1]].cross(m.points[t[2]])) / 6.0;
+    p.second = m.points[t[0]];
+  }
+  if (pieces.size() > 3)
+  {
+    std::printf("#   pieces (mm^3):");
+    for (const auto& [root, p] : pieces)
+    {
+      std::printf(" %.0f@(%.0f,%.0f,%.0f)", p.first, p.second[0], p.second[1], p.second[2]);
+    }
+    std::printf("\n");
+  }
 }
 
 Figures measure(const TriangleMesh& mesh, const TriangleMesh& truth, const UteroFetalPhantom& ph, Tissue t)

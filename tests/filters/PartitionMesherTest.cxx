@@ -178,7 +178,8 @@ TEST(PartitionMesher, ARegionWithoutNodesHasAnEmptyMesh)
 
 
 // Voronoi cells of random seeds inside a ball: many lines and points where three or four regions
-// meet, and ambiguous faces everywhere (the margin is the distance to the nearest bisector).
+// meet, and ambiguous faces everywhere (the margin is the distance to the nearest bisector);
+// ambiguous faces decided by the asymptotic decider (0.45 mm grid) and by rank (0.7 mm).
 TEST(PartitionMesher, VoronoiCellsNeverOverlap)
 {
   std::mt19937 random(7);
@@ -233,6 +234,11 @@ TEST(PartitionMesher, VoronoiCellsNeverOverlap)
   {
     PartitionMeshOptions o;
     o.spacing = spacing;
+    if (spacing > 0.5)
+    {
+      // Ambiguous faces decided by rank instead of the asymptotic decider: as disjoint.
+      o.joinRank = { 0, 5, 3, 9, 1, 7, 11, 2, 4, 10, 6, 8, 12 };
+    }
     o.evaluatePoint = voronoi;
     o.evaluateBlock = [&voronoi](const std::vector<Eigen::Vector3d>& points, std::vector<PartitionNode>& nodes)
     {
