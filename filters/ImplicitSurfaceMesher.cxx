@@ -160,11 +160,7 @@ TriangleMesh meshImplicitFunction(const std::function<double(const Eigen::Vector
                   points.push_back(b.lo + h * Eigen::Vector3d(i, j, k));
                 }
             blockValues.assign(points.size(), fc);
-            if (!empty && options.blockFunction)
-            {
-              options.blockFunction(points, blockValues);
-            }
-            else if (!empty)
+            if (!empty)
             {
               for (std::size_t p = 0; p < points.size(); ++p)
               {

@@ -28,12 +28,6 @@ struct ImplicitMeshOptions
   /// When set, decides instead of the Lipschitz test whether a block (centre, half-diagonal) may
   /// hold surface; skipped blocks take f at their centre, which must then have the right sign.
   std::function<bool(const Eigen::Vector3d& center, double halfDiagonal)> blockMayHoldSurface;
-  /// When set, evaluates f at every grid point of a block that may hold surface in one call,
-  /// `values[i] = f(points[i])`, so that f can gather what the whole block needs once (the
-  /// samples within reach of the block instead of a kD-tree query per point). Must give the
-  /// values f gives; f is still used for the block centres and the projection.
-  std::function<void(const std::vector<Eigen::Vector3d>& points, std::vector<double>& values)>
-    blockFunction;
 };
 
 /// Negative inside. The box must hold the whole zero set with a margin of one grid step.

@@ -1,9 +1,10 @@
 // Closed tissue surfaces from a label map (seed 001, section 3.1), all tissues at once:
 //   mls    point-normal sampling of each tissue's boundary, PCA normals, Plane Fit Criterion
-//          outlier removal and MLS smoothing, then the implicit point set surface contoured by
-//          flying edges in a narrow band. Neighbouring tissues share one partition of space
-//          (a point belongs to the tissue whose MLS function is lowest), so their meshes meet on
-//          common interfaces and do not cross.
+//          outlier removal and MLS smoothing, then the implicit point set surface of every
+//          tissue meshed at once (PartitionMesher: one grid, a narrow band, marching cubes).
+//          Neighbouring tissues share one partition of space (a point belongs to the tissue whose
+//          MLS function is lowest), so their meshes share vertices on common interfaces and
+//          never overlap.
 //   mc     direct marching cubes (flying edges) of each label's binary mask: the staircase.
 //   slicer the 3D Slicer closed-surface chain: discrete flying edges in voxel index space,
 //          windowed-sinc smoothing (factor 0.5: pass band 0.01, 40 iterations, normalised
