@@ -166,8 +166,7 @@ public:
               }
             }
       });
-    std::vector<std::size_t>& banded = Banded;
-    banded.clear();
+    std::vector<std::size_t> banded;
     for (std::size_t b = 0; b < blocks; ++b)
     {
       if (band[b])
@@ -613,7 +612,6 @@ private:
   std::vector<std::int32_t> Slot; ///< per block: its place in Nodes, or -1 (skipped)
   std::vector<Packed> Centre;
   std::vector<Packed> Nodes;
-  std::vector<std::size_t> Banded;     ///< the blocks evaluated node by node, in slot order
 };
 } // namespace
 

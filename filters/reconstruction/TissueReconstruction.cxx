@@ -533,7 +533,7 @@ private:
       // Near the edge of the support a handful of far samples makes an unstable fit (stray
       // sheets): below a minimum total weight the label map decides the side instead.
       // Nor is a fit farther than the reach from the tissue's own samples: its surface lies
-      // within half a slice of them, and beyond that the fit only adds stray sheets.
+      // within half a slice of them, so there the fit can only add stray sheets.
       if (nearestD2[s] <= Reach2 && a.w >= MinWeight && a.n.squaredNorm() > 1e-24 * a.w * a.w)
       {
         const Eigen::Vector3d P = a.p / a.w, N = a.n / a.w;
