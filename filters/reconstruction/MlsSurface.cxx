@@ -223,7 +223,8 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector
 MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points,
   std::vector<Eigen::Vector3d>& normals,
   const MlsFilterOptions& o,
-  std::shared_ptr<const PointCloudIndex> tree)
+  std::shared_ptr<const PointCloudIndex> tree,
+  std::vector<int>* tags)
 {
   // `tree` indexes `points` as they are; it is dropped whenever they change. A pass that
   // removes nothing leaves the points, and its tree serves the next step.
@@ -264,6 +265,7 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points,
     }
     tree.reset();
     std::vector<Eigen::Vector3d> np, nn;
+    std::vector<int> nt;
     np.reserve(points.size());
     nn.reserve(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
@@ -272,14 +274,22 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points,
       {
         np.push_back(points[i]);
         nn.push_back(normals[i]);
+        if (tags)
+        {
+          nt.push_back((*tags)[i]);
+        }
       }
-      else
+      else if (!tags || (*tags)[i] >= 0)
       {
         ++(keep[i] == 2 ? report.isolated : report.outliers);
       }
     }
     points.swap(np);
     normals.swap(nn);
+    if (tags)
+    {
+      tags->swap(nt);
+    }
   }
   // Normals anew after outlier removal, and again after smoothing (seed 001: after each major
   // step).

@@ -112,10 +112,12 @@ struct MlsFilterReport
 MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals,
   const MlsFilterOptions& options);
 /// The same, given a kD-tree built over `points` as they come in (it is not used after the
-/// points change).
+/// points change). With `tags` (one per point), the tags of the points kept are kept alongside;
+/// points tagged negative are context (they take part, but are not counted in the report).
 MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points,
   std::vector<Eigen::Vector3d>& normals,
   const MlsFilterOptions& options,
-  std::shared_ptr<const PointCloudIndex> index);
+  std::shared_ptr<const PointCloudIndex> index,
+  std::vector<int>* tags = nullptr);
 
 } // namespace gravida

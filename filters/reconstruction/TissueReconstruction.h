@@ -74,8 +74,7 @@ struct TissueSurface
   /// poisson was requested) with no sample, i.e. twice the largest vertex-to-sample distance.
   double largestHole = 0;
   std::size_t samples = 0;
-  std::size_t outliers = 0; ///< Plane Fit Criterion
-  std::size_t isolated = 0; ///< fewer neighbours than a surface needs
+  std::size_t outliers = 0; ///< removed by the filter: Plane Fit Criterion, or too few neighbours
   std::size_t specks = 0;   ///< connected pieces below the speck size, relabelled
   double labelVolume = 0;   ///< mm^3, voxels x voxel volume (after speck removal)
   double meshVolume = 0;    ///< mm^3 enclosed by the mesh

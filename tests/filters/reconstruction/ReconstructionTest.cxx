@@ -311,3 +311,37 @@ TEST(TissueReconstruction, BadInputIsReported)
   const LabelMap empty(m.geometry, 0);
   EXPECT_TRUE(reconstructTissues(empty, {}, ReconstructionOptions{}).empty());
 }
+
+// A small sphere (an eye) across the plane between two large tissues: its surface comes in two
+// patches of a few hundred samples, one per neighbour. Filtered patch by patch with k = 120, the
+// patches got poor normals (the eyes of the 32-week phantom: +12 % volume); filtered within the
+// small tissue's whole surface, it keeps its volume and shape.
+TEST(TissueReconstruction, ASmallTissueBetweenTwoNeighboursKeepsItsShape)
+{
+  ImageGeometry g;
+  g.spacing = Eigen::Vector3d(1, 1, 4);
+  g.size = { 40, 40, 12 };
+  for (int d = 0; d < 3; ++d)
+  {
+    g.origin[d] = -0.5 * (g.size[d] - 1) * g.spacing[d] + 0.137 * g.spacing[d];
+  }
+  const double r = 6.5;
+  LabelMap m(g, 0);
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+      {
+        const Eigen::Vector3d p = g.indexToWorld(Eigen::Vector3d(i, j, k));
+        m.at(i, j, k) = p.norm() < r ? 3 : p.x() < 0 ? 1 : 2;
+      }
+  const auto s = reconstructTissues(m, {}, ReconstructionOptions{});
+  const TissueSurface& eye = surfaceOf(s, 3);
+  ASSERT_TRUE(eye.closed);
+  EXPECT_EQ(eye.components, 1u);
+  const double volume = 4.0 / 3.0 * std::acos(-1.0) * r * r * r;
+  // Patch by patch: +19 % and a mean radial error of 1.6 mm (5.3 mm at worst). The voxels
+  // themselves hold 4 % less than the sphere.
+  EXPECT_NEAR(eye.meshVolume, volume, 0.06 * volume);
+  const Error e = radialError(eye.mesh, r);
+  EXPECT_LT(e.mean, 0.35) << "max " << e.max;
+}
