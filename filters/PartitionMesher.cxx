@@ -214,8 +214,6 @@ public:
     return region < Options.joinRank.size() ? Options.joinRank[region] : -1;
   }
 
-  double margin(const PartitionNode& n) const { return std::min(static_cast<double>(n.margin), Clamp); }
-
   PartitionNode node(int i, int j, int k) const
   {
     const std::size_t b = blockIndex(i / B, j / B, k / B);
@@ -260,7 +258,7 @@ public:
   // and the zero set off the nodes).
   double value(std::uint16_t r, const PartitionNode& n, double floorValue) const
   {
-    const double m = margin(n);
+    const double m = n.margin; // at most the clamp: nodes are stored packed
     double g = std::max(n.region == r ? -m : m, floorValue);
     return g > -Eps ? std::max(g, Eps) : g;
   }

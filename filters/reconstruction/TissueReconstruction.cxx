@@ -724,7 +724,6 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
     }
     {
       const std::vector<Eigen::Vector3d> own = pts; // the index refers to it while pts grows
-      const std::vector<Eigen::Vector3d> ownHints = hints;
       const PointCloudIndex ownIndex(own);
       const FarFromPoints ownFar(own, contextReach);
       // Context faces the way the owned samples near it face: the other side of a thin plate
@@ -744,7 +743,7 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
               }
               ownIndex.nearest(q, 1, nearest, d2);
               return !nearest.empty() && d2[0] <= contextReach * contextReach &&
-                     hint.dot(ownHints[nearest[0]]) > 0;
+                     hint.dot(hints[nearest[0]]) > 0; // an owned sample's hint
             });
         }
       }
@@ -890,8 +889,7 @@ std::vector<TriangleMesh> mlsMeshes(const TissuePartition& partition,
   const std::vector<TissueSamples>& tissues,
   const LabelMap& labels,
   const ReconstructionOptions& o,
-  std::vector<std::vector<std::string>>& warnings,
-  PartitionMeshReport& report)
+  std::vector<std::vector<std::string>>& warnings)
 {
   Box3 box;
   for (const auto& p : partition.samples())
@@ -940,7 +938,7 @@ std::vector<TriangleMesh> mlsMeshes(const TissuePartition& partition,
     mo.joinRank[order[r]] = static_cast<int>(r);
   }
   std::vector<TriangleMesh> meshes =
-    meshPartition(box.padded(o.support), regions, mo, &report);
+    meshPartition(box.padded(o.support), regions, mo);
   warnings.assign(tissues.size(), {});
   for (std::size_t t = 0; t < tissues.size(); ++t)
   {
@@ -1134,8 +1132,7 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
     {
       reportProgress(progress, 0.5, "meshing the partition of all tissues");
       const auto t0 = Clock::now();
-      PartitionMeshReport report;
-      mls = mlsMeshes(*partition, samples, labels, o, mlsWarnings, report);
+      mls = mlsMeshes(*partition, samples, labels, o, mlsWarnings);
       secondsPartition = since(t0);
       for (const auto& ts : samples)
       {
