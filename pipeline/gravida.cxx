@@ -158,7 +158,7 @@ int main(int argc, char** argv)
   auto* recon = app.add_subcommand(
     "reconstruct", "Smooth closed meshes of every tissue of a label map (MLS point set surfaces)");
   gravida::ReconstructJob rj;
-  std::string reconLabels, reconTable, reconMethod = "mls", reconOut;
+  std::string reconLabels, reconTable, reconMethod = "mls", reconFit = "sphere", reconOut;
   recon->add_option("LABELS", reconLabels, "Label map")->required();
   recon->add_option("--labels", reconTable, "Label table (names and colours)");
   recon->add_option("--only", rj.only, "Label values or names to reconstruct (default: all)");
@@ -172,6 +172,12 @@ int main(int argc, char** argv)
     rj.options.holeThreshold,
     "mls: tissues whose sampling has a hole wider than this (mm) are meshed by Poisson "
     "(default 2 x the support, at least 10; inf: never)");
+  recon
+    ->add_option("--fit",
+      reconFit,
+      "mls: the local fit, sphere (APSS, the default: keeps small curved tissues) or plane "
+      "(the paper's planar MLS)")
+    ->check(CLI::IsMember({ "sphere", "plane" }));
   recon->add_option("--resolution", rj.options.resolution, "Marching grid, mm (default: the finest voxel spacing)");
   recon->add_option("--k", rj.options.neighbours, "Neighbours of the PCA normals (default from the spacing, 50-120)");
   recon->add_option("--support", rj.options.support, "MLS support h, mm (default 1.6 x the coarsest spacing)");
@@ -297,6 +303,7 @@ int main(int argc, char** argv)
       if (!reconTable.empty())
         rj.labelTable = reconTable;
       rj.options.method = gravida::reconstructionMethod(reconMethod);
+      rj.options.fit = reconFit == "plane" ? gravida::MlsFit::Plane : gravida::MlsFit::Sphere;
       rj.outputFolder = reconOut;
       gravida::TerminalProgress bar(quiet);
       gravida::runReconstructJob(rj, std::cout, bar.callback("reconstruct"));

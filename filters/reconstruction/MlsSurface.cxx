@@ -10,6 +10,7 @@
 namespace gravida
 {
 
+
 MlsSurface::MlsSurface(const std::vector<Eigen::Vector3d>& points,
   const std::vector<Eigen::Vector3d>& normals,
   double support,
@@ -208,7 +209,24 @@ std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3
       {
         n = orientation[i];
       }
-      normals[i] = n.dot(orientation[i]) >= 0 ? n : -n;
+      // The sign by the neighbours' vote (nearest first), the sample's own orientation on a tie.
+      const std::size_t voters = std::min<std::size_t>(idx.size(), OrientationVoters);
+      double reach2 = 0;
+      for (std::size_t m = 0; m < voters; ++m)
+      {
+        reach2 = std::max(reach2, d2[m]);
+      }
+      const double reach = 1.5 * std::sqrt(reach2) + 1e-12;
+      double vote = 0;
+      for (std::size_t m = 0; m < voters; ++m)
+      {
+        vote += wendlandWeight(std::sqrt(d2[m]), reach) * n.dot(orientation[idx[m]]);
+      }
+      if (std::abs(vote) < 1e-12)
+      {
+        vote = n.dot(orientation[i]);
+      }
+      normals[i] = vote >= 0 ? n : -n;
     }
   });
   return normals;

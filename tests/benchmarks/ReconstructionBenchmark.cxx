@@ -2,11 +2,13 @@
 // Not a test: prints a table (docs/reconstruction.md quotes it). Run:
 //   build/tests/benchmarks/gravida_reconstruction_benchmark [--ga 32] [--noisy] [--only LABEL] [--where]
 //     [--method mls --method poisson ...]   (default: mls, poisson, slicer, mc)
+//   or --write-labels FILE.nrrd to write the label map measured (with --noisy, the noisy one) and stop,
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --ga 32 --all --method mls
 // For each tissue and method: symmetric mean and 95th-percentile surface distance to the exact
 // surface, Hausdorff distance, mean normal deviation (degrees), volume error (%), components and
 // wall time, with the ratios to Slicer's chain measured in the same run.
+#include "ImageIO.h"
 #include "ImplicitSurfaceMesher.h"
 #include "PhantomImaging.h"
 #include "TissueReconstruction.h"
@@ -217,6 +219,7 @@ int main(int argc, char** argv)
   bool noisy = false;
   int only = 0;
   bool all = false;
+  const char* writeLabels = nullptr;
   std::vector<ReconstructionMethod> methods;
   for (int i = 1; i < argc; ++i)
   {
@@ -232,6 +235,8 @@ int main(int argc, char** argv)
       methods.push_back(reconstructionMethod(argv[++i]));
     else if (!std::strcmp(argv[i], "--all"))
       all = true;
+    else if (!std::strcmp(argv[i], "--write-labels") && i + 1 < argc)
+      writeLabels = argv[++i];
   }
   if (methods.empty())
     methods = { ReconstructionMethod::MLS,
@@ -260,6 +265,13 @@ int main(int argc, char** argv)
   std::printf("# phantom %s %.0f WA, grid %d x %d x %d of %.1f x %.1f x %.1f mm%s\n", toString(p.modality).c_str(), ga,
     labels.geometry.size[0], labels.geometry.size[1], labels.geometry.size[2], labels.geometry.spacing[0],
     labels.geometry.spacing[1], labels.geometry.spacing[2], noisy ? ", noisy segmentation" : "");
+  if (writeLabels)
+  {
+    // The very label map measured here (noisy or not), for `gravida reconstruct` and a look.
+    writeLabelMap(writeLabels, labels);
+    std::printf("# wrote %s\n", writeLabels);
+    return 0;
+  }
   if (all)
   {
     // Speed only: every tissue of the map (or --only), as `gravida reconstruct` does, with the

@@ -153,6 +153,77 @@ TEST(MlsSurface, PcaNormalsAreOrientedByTheHint)
   }
 }
 
+TEST(MlsSurface, PcaNormalsFollowTheirNeighboursWhereAHintIsWrong)
+{
+  // Two sheets of a plate 3 mm thick (z = 0 facing -z, z = 3 facing +z), 1 mm apart in x and y;
+  // one sample in seven has the wrong hint, as the face of a voxel cut off by a flipped
+  // neighbour has in a hand segmentation. Every normal must face its own sheet's side.
+  std::vector<Eigen::Vector3d> p, hint;
+  for (int sheet = 0; sheet < 2; ++sheet)
+    for (int i = 0; i < 30; ++i)
+      for (int j = 0; j < 30; ++j)
+      {
+        p.emplace_back(i, j, 3.0 * sheet);
+        const double side = sheet ? 1.0 : -1.0;
+        hint.emplace_back(0.2, 0, (p.size() % 7 == 3 ? -side : side));
+      }
+  const auto n = estimatePcaNormals(p, hint, 120);
+  std::size_t wrong = 0, interior = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    // Away from the edges of the patch, where a lopsided neighbourhood tilts the PCA itself.
+    if (std::min({ p[i].x(), p[i].y(), 29 - p[i].x(), 29 - p[i].y() }) >= 8)
+    {
+      ++interior;
+      wrong += n[i].z() * (p[i].z() > 1 ? 1.0 : -1.0) < 0.99;
+    }
+  }
+  EXPECT_GT(interior, 300u);
+  EXPECT_EQ(wrong, 0u);
+}
+
+TEST(TissueReconstruction, AJaggedSegmentationGivesASmoothSurface)
+{
+  // A sphere of radius 14 mm at 1 x 1 x 4 mm whose boundary voxels took a neighbour's label with
+  // probability 0.3 (in-plane jitter of a voxel, as hand segmentations have). Each sample
+  // oriented by its own face alone put bubbles and spikes all over the surface (thousands of
+  // small pieces dropped, the rest 0.5 mm off on the phantom).
+  LabelMap m = nestedSpheres(Eigen::Vector3d(1, 1, 4), 14, 14);
+  const LabelMap src = m;
+  std::uint32_t state = 12345;
+  auto uniform = [&state]()
+  {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / double(1u << 24);
+  };
+  const auto& n = m.geometry.size;
+  for (int k = 1; k + 1 < n[2]; ++k)
+    for (int j = 1; j + 1 < n[1]; ++j)
+      for (int i = 1; i + 1 < n[0]; ++i)
+      {
+        const LabelValue nb[4] = {
+          src.at(i - 1, j, k), src.at(i + 1, j, k), src.at(i, j - 1, k), src.at(i, j + 1, k)
+        };
+        for (LabelValue w : nb)
+        {
+          if (w != src.at(i, j, k) && uniform() < 0.3)
+          {
+            m.at(i, j, k) = w;
+            break;
+          }
+        }
+      }
+  const auto s = reconstructTissues(m, { 1 }, ReconstructionOptions{});
+  const TissueSurface& ball = surfaceOf(s, 1);
+  ASSERT_TRUE(ball.closed);
+  EXPECT_EQ(ball.method, "mls");
+  EXPECT_EQ(ball.components, 1u);
+  EXPECT_TRUE(ball.warnings.empty()) << ball.warnings.front();
+  const Error e = radialError(ball.mesh, 14);
+  EXPECT_LT(e.mean, 0.3) << "max " << e.max;
+  EXPECT_LT(e.max, 1.5);
+}
+
 TEST(TissueReconstruction, MlsBeatsTheStaircaseOnAnisotropicSpheres)
 {
   // 1 x 1 x 4 mm like fetal SSFP MRI; exact radii 14 and 24 mm.
