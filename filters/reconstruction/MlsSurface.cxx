@@ -191,25 +191,8 @@ std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3
     for (vtkIdType i = b; i < e; ++i)
     {
       index.nearest(points[i], static_cast<std::size_t>(k), idx, d2);
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (std::size_t j : idx)
-      {
-        mean += points[j];
-      }
-      mean /= static_cast<double>(idx.size());
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (std::size_t j : idx)
-      {
-        const Eigen::Vector3d d = points[j] - mean;
-        cov += d * d.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-      Eigen::Vector3d n = eig.eigenvectors().col(0); // smallest eigenvalue first
-      if (idx.size() < 3 || !n.allFinite())
-      {
-        n = orientation[i];
-      }
-      // The sign by the neighbours' vote (nearest first), the sample's own orientation on a tie.
+      // The side this sample faces: the vote of its nearest neighbours' orientations, nearer
+      // ones weighing more; the sample's own orientation on a tie.
       const std::size_t voters = std::min<std::size_t>(idx.size(), OrientationVoters);
       double reach2 = 0;
       for (std::size_t m = 0; m < voters; ++m)
@@ -217,15 +200,41 @@ std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3
         reach2 = std::max(reach2, d2[m]);
       }
       const double reach = 1.5 * std::sqrt(reach2) + 1e-12;
-      double vote = 0;
+      Eigen::Vector3d side = Eigen::Vector3d::Zero();
       for (std::size_t m = 0; m < voters; ++m)
       {
-        vote += wendlandWeight(std::sqrt(d2[m]), reach) * n.dot(orientation[idx[m]]);
+        side += wendlandWeight(std::sqrt(d2[m]), reach) * orientation[idx[m]].normalized();
       }
-      if (std::abs(vote) < 1e-12)
+      side = side.squaredNorm() > 1e-24 ? side.normalized() : orientation[i].normalized();
+      // The covariance of the neighbours on this side's sheet only: the other side of a plate
+      // or limb thinner than the neighbourhood faces away and would tilt the plane.
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      std::size_t used = 0;
+      for (std::size_t j : idx)
       {
-        vote = n.dot(orientation[i]);
+        if (orientation[j].dot(side) > SheetOrientation * orientation[j].norm())
+        {
+          mean += points[j];
+          ++used;
+        }
       }
+      mean /= static_cast<double>(std::max<std::size_t>(1, used));
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (std::size_t j : idx)
+      {
+        if (orientation[j].dot(side) > SheetOrientation * orientation[j].norm())
+        {
+          const Eigen::Vector3d d = points[j] - mean;
+          cov += d * d.transpose();
+        }
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      Eigen::Vector3d n = eig.eigenvectors().col(0); // smallest eigenvalue first
+      if (used < 3 || !n.allFinite())
+      {
+        n = side;
+      }
+      const double vote = n.dot(side);
       normals[i] = vote >= 0 ? n : -n;
     }
   });

@@ -78,16 +78,21 @@ private:
   std::shared_ptr<const PointCloudIndex> Index;
 };
 
-/// PCA normals: the eigenvector of the smallest eigenvalue of the covariance of the k nearest
-/// samples, with the sign that agrees with `orientation` (seed 001: the direction towards the
-/// dilated boundary) of those samples, nearer ones weighing more (Wendland weights out to 1.5 x
-/// the farthest voter's distance). The voters are the OrientationVoters nearest of the k: the
-/// vote of the neighbourhood, not the sample's own orientation alone, because on a jagged hand
-/// segmentation a voxel cut off by a flipped neighbour has a face whose direction to the dilated
-/// boundary points into the tissue, and its sample alone would get the normal of the wrong side
-/// (bubbles on the surface); and not all k, whose far ones lie on the other side of a thin limb
-/// or plate. Parallel.
+/// PCA normals, parallel. For each sample:
+/// - its side: the vote of the orientations (seed 001: the direction towards the dilated
+///   boundary) of its OrientationVoters nearest samples, nearer ones weighing more (Wendland
+///   weights out to 1.5 x the farthest voter's distance). Not the sample's own orientation alone:
+///   on a jagged hand segmentation a voxel cut off by a flipped neighbour has a face whose
+///   direction to the dilated boundary points into the tissue, and its sample alone would get the
+///   normal of the wrong side (bubbles on the surface); and not all k, whose far ones may lie on
+///   the other side of a thin limb or plate;
+/// - its normal: the eigenvector of the smallest eigenvalue of the covariance of those of the k
+///   nearest samples that face this side (SheetOrientation), with the sign of the side. The
+///   other sheet of a plate or limb thinner than the neighbourhood would tilt the plane.
 constexpr std::size_t OrientationVoters = 24;
+/// Neighbours whose orientation makes a cosine below this with the sample's side are on
+/// another sheet and left out of its covariance.
+constexpr double SheetOrientation = -0.5;
 std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3d>& points,
   const std::vector<Eigen::Vector3d>& orientation, int k);
 /// The same with a kD-tree already built over `points`.

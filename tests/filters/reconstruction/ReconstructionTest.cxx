@@ -153,33 +153,59 @@ TEST(MlsSurface, PcaNormalsAreOrientedByTheHint)
   }
 }
 
+namespace
+{
+// Samples 1 mm apart in x and y of the sheet z = z0 + slope x facing `side` (+1: up), with
+// their exact normals; the hint of one sample in `flipEvery` points the wrong way (0: none).
+void addSheet(std::vector<Eigen::Vector3d>& p,
+  std::vector<Eigen::Vector3d>& hint,
+  std::vector<Eigen::Vector3d>& truth,
+  double z0,
+  double slope,
+  double side,
+  std::size_t flipEvery)
+{
+  const Eigen::Vector3d normal = side * Eigen::Vector3d(-slope, 0, 1).normalized();
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j)
+    {
+      p.emplace_back(i, j, z0 + slope * i);
+      truth.push_back(normal);
+      const double flip = flipEvery && p.size() % flipEvery == 3 ? -1.0 : 1.0;
+      hint.push_back(flip * (normal + Eigen::Vector3d(0.2, 0.1, 0)));
+    }
+}
+
+std::size_t normalsOffBy(const std::vector<Eigen::Vector3d>& n,
+  const std::vector<Eigen::Vector3d>& truth,
+  double degrees)
+{
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < n.size(); ++i)
+  {
+    off += n[i].dot(truth[i]) < std::cos(degrees * M_PI / 180.0);
+  }
+  return off;
+}
+} // namespace
+
 TEST(MlsSurface, PcaNormalsFollowTheirNeighboursWhereAHintIsWrong)
 {
-  // Two sheets of a plate 3 mm thick (z = 0 facing -z, z = 3 facing +z), 1 mm apart in x and y;
-  // one sample in seven has the wrong hint, as the face of a voxel cut off by a flipped
-  // neighbour has in a hand segmentation. Every normal must face its own sheet's side.
-  std::vector<Eigen::Vector3d> p, hint;
-  for (int sheet = 0; sheet < 2; ++sheet)
-    for (int i = 0; i < 30; ++i)
-      for (int j = 0; j < 30; ++j)
-      {
-        p.emplace_back(i, j, 3.0 * sheet);
-        const double side = sheet ? 1.0 : -1.0;
-        hint.emplace_back(0.2, 0, (p.size() % 7 == 3 ? -side : side));
-      }
-  const auto n = estimatePcaNormals(p, hint, 120);
-  std::size_t wrong = 0, interior = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    // Away from the edges of the patch, where a lopsided neighbourhood tilts the PCA itself.
-    if (std::min({ p[i].x(), p[i].y(), 29 - p[i].x(), 29 - p[i].y() }) >= 8)
-    {
-      ++interior;
-      wrong += n[i].z() * (p[i].z() > 1 ? 1.0 : -1.0) < 0.99;
-    }
-  }
-  EXPECT_GT(interior, 300u);
-  EXPECT_EQ(wrong, 0u);
+  // One sample in seven with the wrong hint, as the face of a voxel cut off by a flipped
+  // neighbour has in a hand segmentation: its side is its neighbours'.
+  std::vector<Eigen::Vector3d> p, hint, truth;
+  addSheet(p, hint, truth, 0, 0.1, -1, 7);
+  EXPECT_EQ(normalsOffBy(estimatePcaNormals(p, hint, 120), truth, 1), 0u);
+}
+
+TEST(MlsSurface, PcaNormalsOfAWedgeThinnerThanTheNeighbourhoodAreEachSheets)
+{
+  // z = 0 facing down and z = 2 + x / 4 facing up, 2-9 mm apart, with k = 120 (a radius of about
+  // 6 mm): the plane of each sample is its own sheet's, to the edges of the patch.
+  std::vector<Eigen::Vector3d> p, hint, truth;
+  addSheet(p, hint, truth, 0, 0, -1, 0);
+  addSheet(p, hint, truth, 2, 0.25, 1, 0);
+  EXPECT_EQ(normalsOffBy(estimatePcaNormals(p, hint, 120), truth, 1), 0u);
 }
 
 TEST(TissueReconstruction, AJaggedSegmentationGivesASmoothSurface)
