@@ -10,7 +10,6 @@
 namespace gravida
 {
 
-
 MlsSurface::MlsSurface(const std::vector<Eigen::Vector3d>& points,
   const std::vector<Eigen::Vector3d>& normals,
   double support,
@@ -188,9 +187,10 @@ std::vector<Eigen::Vector3d> estimatePcaNormals(const std::vector<Eigen::Vector3
   vtkSMPTools::For(0, static_cast<vtkIdType>(points.size()), [&](vtkIdType b, vtkIdType e) {
     std::vector<std::size_t> idx;
     std::vector<double> d2;
+    PointCloudIndex::Cursor cursor; // the samples come in spatial order
     for (vtkIdType i = b; i < e; ++i)
     {
-      index.nearest(points[i], static_cast<std::size_t>(k), idx, d2);
+      index.nearest(points[i], static_cast<std::size_t>(k), OrientationVoters, idx, d2, cursor);
       // The side this sample faces: the vote of its nearest neighbours' orientations, nearer
       // ones weighing more; the sample's own orientation on a tie.
       const std::size_t voters = std::min<std::size_t>(idx.size(), OrientationVoters);

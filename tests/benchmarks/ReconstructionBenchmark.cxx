@@ -3,12 +3,18 @@
 //   build/tests/benchmarks/gravida_reconstruction_benchmark [--ga 32] [--noisy] [--only LABEL] [--where]
 //     [--method mls --method poisson ...]   (default: mls, poisson, slicer, mc)
 //   or --write-labels FILE.nrrd to write the label map measured (with --noisy, the noisy one) and stop,
+//   or --floor for the least work the method asks on the whole phantom (one kD-tree and one
+//   k-nearest PCA pass over every sample) against Slicer's whole chain, timed in the same run,
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --ga 32 --all --method mls
 // For each tissue and method: symmetric mean and 95th-percentile surface distance to the exact
 // surface, Hausdorff distance, mean normal deviation (degrees), volume error (%), components and
 // wall time, with the ratios to Slicer's chain measured in the same run.
+#include "BoundarySampling.h"
 #include "ImageIO.h"
+#include "LabelHistogram.h"
+#include "MlsSurface.h"
+#include "PointCloudIndex.h"
 #include "ImplicitSurfaceMesher.h"
 #include "PhantomImaging.h"
 #include "TissueReconstruction.h"
@@ -220,6 +226,7 @@ int main(int argc, char** argv)
   int only = 0;
   bool all = false;
   const char* writeLabels = nullptr;
+  bool floor = false;
   std::vector<ReconstructionMethod> methods;
   for (int i = 1; i < argc; ++i)
   {
@@ -235,6 +242,8 @@ int main(int argc, char** argv)
       methods.push_back(reconstructionMethod(argv[++i]));
     else if (!std::strcmp(argv[i], "--all"))
       all = true;
+    else if (!std::strcmp(argv[i], "--floor"))
+      floor = true;
     else if (!std::strcmp(argv[i], "--write-labels") && i + 1 < argc)
       writeLabels = argv[++i];
   }
@@ -270,6 +279,53 @@ int main(int argc, char** argv)
     // The very label map measured here (noisy or not), for `gravida reconstruct` and a look.
     writeLabelMap(writeLabels, labels);
     std::printf("# wrote %s\n", writeLabels);
+    return 0;
+  }
+  if (floor)
+  {
+    // What seed 001's method cannot do without, for every tissue of the map: the face samples,
+    // one kD-tree of them and one pass of k-nearest PCA normals (the method does it three times,
+    // and filters and meshes besides). Against the whole Slicer chain in the same run.
+    const ReconstructionOptions o = resolvedOptions(ReconstructionOptions{}, labels.geometry);
+    std::vector<LabelValue> present;
+    for (const auto& [v, count] : labelHistogram(labels))
+    {
+      if (v != 0 && count > 0)
+      {
+        present.push_back(v);
+      }
+    }
+    for (int run = 0; run < 2; ++run)
+    {
+      auto t0 = std::chrono::steady_clock::now();
+      auto seconds = [&t0]()
+      {
+        const auto t1 = std::chrono::steady_clock::now();
+        const double s = std::chrono::duration<double>(t1 - t0).count();
+        t0 = t1;
+        return s;
+      };
+      const auto interfaces = sampleInterfaces(labels, present);
+      std::vector<Eigen::Vector3d> pts, hints;
+      for (const auto& f : interfaces)
+      {
+        pts.insert(pts.end(), f.samples.points.begin(), f.samples.points.end());
+        hints.insert(hints.end(), f.samples.outward.begin(), f.samples.outward.end());
+      }
+      const double tSampling = seconds();
+      const PointCloudIndex tree(pts);
+      const double tTree = seconds();
+      const auto normals = estimatePcaNormals(pts, hints, o.neighbours, tree);
+      const double tNormals = seconds();
+      ReconstructionOptions so;
+      so.method = ReconstructionMethod::Slicer;
+      const auto slicer = reconstructTissues(labels, present, so);
+      const double tSlicer = seconds();
+      std::printf("# run %d: %zu labels, %zu samples (k = %d): sampling %.2f s, kD-tree %.2f s, one PCA pass "
+                  "%.2f s, together %.2f s; Slicer's whole chain %.2f s (%zu meshes, %zu normals)\n",
+        run + 1, present.size(), pts.size(), o.neighbours, tSampling, tTree, tNormals,
+        tSampling + tTree + tNormals, tSlicer, slicer.size(), normals.size());
+    }
     return 0;
   }
   if (all)
