@@ -510,10 +510,17 @@ private:
       }
     }
     // Per tissue, only the sheet nearest to q (see MlsSurface::plane). Positions relative to q.
+    // A tissue whose nearest sample is beyond the reach gets no fit here (f below): its samples
+    // are skipped, and only its presence within the support counts (about half the band's nodes
+    // lie beyond the reach of every tissue).
     for (std::size_t j = 0; j < count; ++j)
     {
       const Candidate& c = near[within[j].candidate];
       const int o = c.owner;
+      if (nearestD2[o] > Reach2)
+      {
+        continue;
+      }
       const Eigen::Vector3d& ni = c.normal;
       if (ni.dot(near[nearestIndex[o]].normal) < MlsSurface::SheetCosine)
       {
@@ -567,7 +574,9 @@ private:
     bool any = false;
     for (std::size_t s = 0; s < T; ++s)
     {
-      if (m[s].w > 0 || here == Tissues[s].label)
+      // Present: a sample within the support (the nearest one always has a weight), or q in
+      // the tissue's voxels.
+      if (nearestD2[s] < 1e300 || here == Tissues[s].label)
       {
         const double fs = f(s);
         if (!any || fs < lowest)
