@@ -115,6 +115,7 @@ void runReconstructJob(const ReconstructJob& job,
   nlohmann::json doc = { { "input", job.labels.string() },
     { "method", toString(resolved.method) },
     { "resolution_mm", resolved.resolution },
+    { "fit", resolved.fit == MlsFit::Sphere ? "sphere" : "plane" },
     { "support_mm", resolved.support },
     { "neighbours", resolved.neighbours },
     { "outlier_threshold_mm", resolved.outlierThreshold },
@@ -127,7 +128,8 @@ void runReconstructJob(const ReconstructJob& job,
   if (resolved.method == ReconstructionMethod::MLS ||
       resolved.method == ReconstructionMethod::Poisson)
   {
-    log << ", support " << resolved.support << " mm, k " << resolved.neighbours;
+    log << ", " << (resolved.fit == MlsFit::Sphere ? "sphere" : "plane") << " fit, support "
+        << resolved.support << " mm, k " << resolved.neighbours;
   }
   if (resolved.method == ReconstructionMethod::MLS)
   {

@@ -170,6 +170,7 @@ TEST(Cli, ReconstructWritesClosedMeshesAndAReport)
     }
     const auto report = nlohmann::json::parse(std::ifstream(out / "report.json"));
     EXPECT_EQ(report["method"], method);
+    EXPECT_EQ(report["fit"], "sphere");
     ASSERT_EQ(report["tissues"].size(), 2u);
     for (const auto& t : report["tissues"])
     {
@@ -178,6 +179,12 @@ TEST(Cli, ReconstructWritesClosedMeshesAndAReport)
       EXPECT_TRUE(t["closed"].get<bool>());
     }
   }
+  // The paper's planar fit, on request.
+  const fs::path planar = scratch("recon8plane");
+  const CliRun rp = gravidaRun("reconstruct " + (ph / "labels.nii.gz").string() + " --only 6 --fit plane -o " + planar.string());
+  ASSERT_EQ(rp.code, 0) << rp.err;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(planar / "report.json"))["fit"], "plane");
+  EXPECT_TRUE(computeMeshProperties(readMesh(planar / "fetal_body.vtp")).closed);
   // Bad parameters: an error naming the problem and nothing written.
   const CliRun bad = gravidaRun("reconstruct " + (ph / "labels.nii.gz").string() + " --support 0.1 -o " + scratch("never").string());
   EXPECT_EQ(bad.code, 1);
