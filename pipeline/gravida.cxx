@@ -178,6 +178,10 @@ int main(int argc, char** argv)
       "mls: the local fit, sphere (APSS, the default: keeps small curved tissues) or plane "
       "(the paper's planar MLS)")
     ->check(CLI::IsMember({ "sphere", "plane" }));
+  recon->add_flag("--adaptive-support",
+    rj.options.adaptiveSupport,
+    "mls: shrink the support where a tissue is thinner than it (to 0.9 x the thickness, at "
+    "least a voxel)");
   recon->add_option("--resolution", rj.options.resolution, "Marching grid, mm (default: the finest voxel spacing)");
   recon->add_option("--k", rj.options.neighbours, "Neighbours of the PCA normals (default from the spacing, 50-120)");
   recon->add_option("--support", rj.options.support, "MLS support h, mm (default 1.6 x the coarsest spacing)");

@@ -283,7 +283,8 @@ public:
     const std::vector<TissueSamples>& tissues,
     double h,
     double reach,
-    bool sphereFit)
+    bool sphereFit,
+    double minSupport)
     : Labels(labels)
     , Tissues(tissues)
     , H(h)
@@ -303,6 +304,32 @@ public:
     Index = std::make_unique<PointCloudIndex>(All);
     AllFar = std::make_unique<FarFromPoints>(All, H);
     ToIndex = labels.geometry.indexToWorldMatrix().inverse();
+    // With a minimum support (the adaptive option), each sample's own support for the
+    // meshing: where the tissue is thinner than the support across (the nearest of its samples
+    // facing the other way, the other wall of a lateral ventricle 5 mm away), a fit over the
+    // whole support spans both walls and the caps of the slab, and the tissue comes out too
+    // thick (+23 % for a slab of 5 x 36 x 12.6 mm at 1 x 1 x 4 mm); there the support shrinks
+    // to 0.9 x the thickness, never below `minSupport`. Otherwise every sample has h.
+    Support.assign(All.size(), H);
+    if (minSupport > 0 && minSupport < H)
+    {
+      vtkSMPTools::For(0, static_cast<vtkIdType>(All.size()), [&](vtkIdType b, vtkIdType e) {
+        std::vector<std::pair<std::size_t, double>> found;
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          Index->withinRadius(All[i], H, found);
+          double t2 = H * H;
+          for (const auto& [j, d2] : found)
+          {
+            if (Owner[j] == Owner[i] && d2 < t2 && AllNormals[j].dot(AllNormals[i]) < -0.5)
+            {
+              t2 = d2;
+            }
+          }
+          Support[i] = std::clamp(AdaptiveFactor * std::sqrt(t2), minSupport, H);
+        }
+      });
+    }
   }
 
   LabelValue voxelLabel(const Eigen::Vector3d& q) const
@@ -439,6 +466,7 @@ private:
   {
     Eigen::Vector3d position, normal;
     int owner;
+    double support;
   };
   struct Neighbour
   {
@@ -471,7 +499,7 @@ private:
     for (std::size_t k = 0; k < found.size(); ++k)
     {
       const std::size_t i = found[k].first;
-      near[k] = { All[i], AllNormals[i], Owner[i] };
+      near[k] = { All[i], AllNormals[i], Owner[i], Support[i] };
     }
   }
 
@@ -526,7 +554,11 @@ private:
       {
         continue;
       }
-      const double wi = wendlandWeight(std::sqrt(within[j].d2), H);
+      const double wi = wendlandWeight(std::sqrt(within[j].d2), c.support);
+      if (wi <= 0)
+      {
+        continue;
+      }
       const Eigen::Vector3d x = c.position - q;
       Moments& a = m[o];
       a.w += wi;
@@ -627,6 +659,8 @@ private:
   FieldOfView View;
   std::vector<Eigen::Vector3d> All, AllNormals;
   std::vector<int> Owner;
+  std::vector<double> Support;
+  static constexpr double AdaptiveFactor = 0.9;
   std::unique_ptr<PointCloudIndex> Index;
   std::unique_ptr<FarFromPoints> AllFar;
   Eigen::Matrix3d ToIndex;
@@ -1129,7 +1163,8 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input, std::vector
     const auto partition =
       o.method == ReconstructionMethod::MLS
         ? std::make_unique<TissuePartition>(
-            labels, samples, o.support, surfaceReach(labels, o), o.fit == MlsFit::Sphere)
+            labels, samples, o.support, surfaceReach(labels, o), o.fit == MlsFit::Sphere,
+            o.adaptiveSupport ? labels.geometry.spacing.maxCoeff() : 0.0)
         : nullptr;
     // MLS: every tissue's mesh from one evaluation of the partition. Its time is shared out
     // in proportion to the tissues' samples.

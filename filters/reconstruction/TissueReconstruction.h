@@ -58,6 +58,12 @@ struct ReconstructionOptions
   /// mls only: a tissue whose MLS mesh bridges a hole in its sampling wider than this (mm) is
   /// meshed by Poisson instead; 0: 2 x the support, at least 10 mm; infinity: never.
   double holeThreshold = 0;
+  /// mls only: a locally adapted support for the meshing. Where a tissue is thinner than the
+  /// support (a lateral ventricle, a thin fluid gap), each sample's support shrinks to 0.9 x the
+  /// distance to the nearest of the tissue's samples facing the other way, never below the
+  /// coarsest voxel spacing. Keeps thin slabs from thickening; splits some thin limbs and gaps
+  /// (figures in docs/reconstruction.md).
+  bool adaptiveSupport = false;
 };
 
 /// Fills the automatic (zero) options from the label map's spacing; throws std::invalid_argument

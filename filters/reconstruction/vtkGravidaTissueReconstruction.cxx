@@ -110,6 +110,7 @@ void vtkGravidaTissueReconstruction::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Method: " << gravida::toString(methodOf(this->Method)) << "\n";
   os << indent << "SphereFit: " << (this->SphereFit ? "on" : "off") << "\n";
+  os << indent << "AdaptiveSupport: " << (this->AdaptiveSupport ? "on" : "off") << "\n";
   os << indent << "Resolution: " << this->Resolution << "\n";
   os << indent << "Support: " << this->Support << "\n";
   os << indent << "Neighbours: " << this->Neighbours << "\n";
@@ -176,6 +177,7 @@ int vtkGravidaTissueReconstruction::RequestData(
     gravida::ReconstructionOptions o;
     o.method = methodOf(this->Method);
     o.fit = this->SphereFit ? gravida::MlsFit::Sphere : gravida::MlsFit::Plane;
+    o.adaptiveSupport = this->AdaptiveSupport;
     o.resolution = this->Resolution;
     o.support = this->Support;
     o.neighbours = this->Neighbours;

@@ -62,6 +62,14 @@ public:
   ///@}
 
   ///@{
+  /** MLS: a locally adapted support where a tissue is thinner than the support (off by
+   * default; see ReconstructionOptions::adaptiveSupport). */
+  vtkSetMacro(AdaptiveSupport, bool);
+  vtkGetMacro(AdaptiveSupport, bool);
+  vtkBooleanMacro(AdaptiveSupport, bool);
+  ///@}
+
+  ///@{
   /**
    * Lengths in mm and counts, 0 for the automatic value (TissueReconstruction.h): the marching
    * grid (Resolution), the MLS support h (Support), k of the PCA normals (Neighbours), the final
@@ -103,6 +111,7 @@ protected:
 
   int Method = MLS;
   bool SphereFit = true;
+  bool AdaptiveSupport = false;
   double Resolution = 0;
   double Support = 0;
   int Neighbours = 0;

@@ -3,6 +3,7 @@
 //   build/tests/benchmarks/gravida_reconstruction_benchmark [--ga 32] [--noisy] [--only LABEL] [--where]
 //     [--method mls --method poisson ...]   (default: mls, poisson, slicer, mc)
 //   or --write-labels FILE.nrrd to write the label map measured (with --noisy, the noisy one) and stop,
+//   --adaptive-support measures with the locally adapted support (ReconstructionOptions);
 //   or --floor for the least work the method asks on the whole phantom (one kD-tree and one
 //   k-nearest PCA pass over every sample) against Slicer's whole chain, timed in the same run,
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
@@ -227,6 +228,7 @@ int main(int argc, char** argv)
   bool all = false;
   const char* writeLabels = nullptr;
   bool floor = false;
+  bool adaptive = false;
   std::vector<ReconstructionMethod> methods;
   for (int i = 1; i < argc; ++i)
   {
@@ -242,6 +244,8 @@ int main(int argc, char** argv)
       methods.push_back(reconstructionMethod(argv[++i]));
     else if (!std::strcmp(argv[i], "--all"))
       all = true;
+    else if (!std::strcmp(argv[i], "--adaptive-support"))
+      adaptive = true;
     else if (!std::strcmp(argv[i], "--floor"))
       floor = true;
     else if (!std::strcmp(argv[i], "--write-labels") && i + 1 < argc)
@@ -336,6 +340,7 @@ int main(int argc, char** argv)
     for (ReconstructionMethod m : methods)
     {
       ReconstructionOptions o;
+      o.adaptiveSupport = adaptive;
       o.method = m;
       const auto t0 = std::chrono::steady_clock::now();
       const auto surfaces = reconstructTissues(labels,
@@ -396,6 +401,7 @@ int main(int argc, char** argv)
   for (ReconstructionMethod m : methods)
   {
     ReconstructionOptions o;
+    o.adaptiveSupport = adaptive;
     o.method = m;
     const auto t0 = std::chrono::steady_clock::now();
     const auto surfaces = reconstructTissues(labels, values, o);

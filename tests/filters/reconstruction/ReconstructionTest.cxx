@@ -442,3 +442,41 @@ TEST(TissueReconstruction, ASmallTissueBetweenTwoNeighboursKeepsItsShape)
   const Error e = radialError(eye.mesh, r);
   EXPECT_LT(e.mean, 0.35) << "max " << e.max;
 }
+
+TEST(TissueReconstruction, AThinSlabKeepsItsVolumeWithTheAdaptiveSupport)
+{
+  // A lateral ventricle: an ellipsoid of 2.5 x 18 x 6.3 mm (5 mm thin, three slices tall) of one
+  // label inside a sphere of another, at 1 x 1 x 4 mm. With the support of 6.4 mm everywhere the
+  // fit spans both walls and the slab comes out 23 % too large.
+  ImageGeometry g;
+  g.spacing = Eigen::Vector3d(1, 1, 4);
+  g.size = { 60, 60, 20 };
+  for (int d = 0; d < 3; ++d)
+  {
+    g.origin[d] = -0.5 * (g.size[d] - 1) * g.spacing[d] + 0.137 * g.spacing[d];
+  }
+  const Eigen::Vector3d r(2.5, 18, 6.3);
+  LabelMap m(g, 0);
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+      {
+        const Eigen::Vector3d p = g.indexToWorld(Eigen::Vector3d(i, j, k));
+        m.at(i, j, k) = p.cwiseQuotient(r).norm() < 1 ? 8 : p.norm() < 26 ? 7 : 0;
+      }
+  ReconstructionOptions o;
+  o.adaptiveSupport = true;
+  const auto s = reconstructTissues(m, {}, o);
+  const TissueSurface& slab = surfaceOf(s, 8);
+  ASSERT_TRUE(slab.closed);
+  EXPECT_EQ(slab.method, "mls");
+  EXPECT_EQ(slab.components, 1u);
+  const double volume = 4.0 / 3.0 * std::acos(-1.0) * r.prod();
+  EXPECT_NEAR(slab.meshVolume, volume, 0.05 * volume);
+  // The sphere around it is as thick as the support everywhere else: its outer surface keeps
+  // the full support and stays close to r = 26.
+  const TissueSurface& ball = surfaceOf(s, 7);
+  EXPECT_TRUE(ball.closed);
+  EXPECT_NEAR(ball.meshVolume, 4.0 / 3.0 * std::acos(-1.0) * 26 * 26 * 26 - volume,
+    0.02 * 4.0 / 3.0 * std::acos(-1.0) * 26 * 26 * 26);
+}
