@@ -12,7 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
 
 using namespace gravida;
 
@@ -36,6 +38,28 @@ LabelMap nestedSpheres(const Eigen::Vector3d& spacing, double r1, double r2, dou
       {
         const double r = g.indexToWorld(Eigen::Vector3d(i, j, k)).norm();
         m.at(i, j, k) = r < r1 ? 1 : r < r2 ? 2 : 0;
+      }
+  return m;
+}
+
+// A label map of 1 x 1 x 4 mm voxels centred (off-centre a little) on the origin, each voxel
+// labelled by `label` at its centre.
+LabelMap anisotropicMap(const std::array<int, 3>& size,
+  const std::function<LabelValue(const Eigen::Vector3d&)>& label)
+{
+  ImageGeometry g;
+  g.spacing = Eigen::Vector3d(1, 1, 4);
+  g.size = size;
+  for (int d = 0; d < 3; ++d)
+  {
+    g.origin[d] = -0.5 * (g.size[d] - 1) * g.spacing[d] + 0.137 * g.spacing[d];
+  }
+  LabelMap m(g, 0);
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+      {
+        m.at(i, j, k) = label(g.indexToWorld(Eigen::Vector3d(i, j, k)));
       }
   return m;
 }
@@ -415,22 +439,9 @@ TEST(TissueReconstruction, BadInputIsReported)
 // small tissue's whole surface, it keeps its volume and shape.
 TEST(TissueReconstruction, ASmallTissueBetweenTwoNeighboursKeepsItsShape)
 {
-  ImageGeometry g;
-  g.spacing = Eigen::Vector3d(1, 1, 4);
-  g.size = { 40, 40, 12 };
-  for (int d = 0; d < 3; ++d)
-  {
-    g.origin[d] = -0.5 * (g.size[d] - 1) * g.spacing[d] + 0.137 * g.spacing[d];
-  }
   const double r = 6.5;
-  LabelMap m(g, 0);
-  for (int k = 0; k < g.size[2]; ++k)
-    for (int j = 0; j < g.size[1]; ++j)
-      for (int i = 0; i < g.size[0]; ++i)
-      {
-        const Eigen::Vector3d p = g.indexToWorld(Eigen::Vector3d(i, j, k));
-        m.at(i, j, k) = p.norm() < r ? 3 : p.x() < 0 ? 1 : 2;
-      }
+  const LabelMap m = anisotropicMap({ 40, 40, 12 },
+    [r](const Eigen::Vector3d& p) -> LabelValue { return p.norm() < r ? 3 : p.x() < 0 ? 1 : 2; });
   const auto s = reconstructTissues(m, {}, ReconstructionOptions{});
   const TissueSurface& eye = surfaceOf(s, 3);
   ASSERT_TRUE(eye.closed);
@@ -448,22 +459,10 @@ TEST(TissueReconstruction, AThinSlabKeepsItsVolumeWithTheAdaptiveSupport)
   // A lateral ventricle: an ellipsoid of 2.5 x 18 x 6.3 mm (5 mm thin, three slices tall) of one
   // label inside a sphere of another, at 1 x 1 x 4 mm. With the support of 6.4 mm everywhere the
   // fit spans both walls and the slab comes out 23 % too large.
-  ImageGeometry g;
-  g.spacing = Eigen::Vector3d(1, 1, 4);
-  g.size = { 60, 60, 20 };
-  for (int d = 0; d < 3; ++d)
-  {
-    g.origin[d] = -0.5 * (g.size[d] - 1) * g.spacing[d] + 0.137 * g.spacing[d];
-  }
   const Eigen::Vector3d r(2.5, 18, 6.3);
-  LabelMap m(g, 0);
-  for (int k = 0; k < g.size[2]; ++k)
-    for (int j = 0; j < g.size[1]; ++j)
-      for (int i = 0; i < g.size[0]; ++i)
-      {
-        const Eigen::Vector3d p = g.indexToWorld(Eigen::Vector3d(i, j, k));
-        m.at(i, j, k) = p.cwiseQuotient(r).norm() < 1 ? 8 : p.norm() < 26 ? 7 : 0;
-      }
+  const LabelMap m = anisotropicMap({ 60, 60, 20 },
+    [&r](const Eigen::Vector3d& p) -> LabelValue
+    { return p.cwiseQuotient(r).norm() < 1 ? 8 : p.norm() < 26 ? 7 : 0; });
   ReconstructionOptions o;
   o.adaptiveSupport = true;
   const auto s = reconstructTissues(m, {}, o);
