@@ -197,8 +197,13 @@ void PointCloudIndex::nearest(const Eigen::Vector3d& q, std::size_t k, std::size
     std::nth_element(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(k - 1), found.end());
     found.resize(k);
   }
-  // found.back() is the k-th nearest: the next query, near this one, needs about that ball.
-  cursor.radius = 1.05 * std::sqrt(found.back().first) + 1e-9;
+  // The next query, near this one, needs about the ball of this one's k-th nearest.
+  double kth = 0;
+  for (const auto& f : found)
+  {
+    kth = std::max(kth, f.first);
+  }
+  cursor.radius = 1.05 * std::sqrt(kth) + 1e-9;
   ordered = std::min(ordered, found.size());
   if (ordered < found.size())
   {
