@@ -115,7 +115,7 @@ void runReconstructJob(const ReconstructJob& job,
   nlohmann::json doc = { { "input", job.labels.string() },
     { "method", toString(resolved.method) },
     { "resolution_mm", resolved.resolution },
-    { "fit", resolved.fit == MlsFit::Sphere ? "sphere" : "plane" },
+    { "fit", toString(resolved.fit) },
     { "support_mm", resolved.support },
     { "adaptive_support", resolved.adaptiveSupport },
     { "neighbours", resolved.neighbours },
@@ -129,8 +129,8 @@ void runReconstructJob(const ReconstructJob& job,
   if (resolved.method == ReconstructionMethod::MLS ||
       resolved.method == ReconstructionMethod::Poisson)
   {
-    log << ", " << (resolved.fit == MlsFit::Sphere ? "sphere" : "plane") << " fit, support "
-        << resolved.support << " mm, k " << resolved.neighbours;
+    log << ", " << toString(resolved.fit) << " fit, support " << resolved.support << " mm, k "
+        << resolved.neighbours;
   }
   if (resolved.method == ReconstructionMethod::MLS)
   {

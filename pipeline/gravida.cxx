@@ -307,7 +307,7 @@ int main(int argc, char** argv)
       if (!reconTable.empty())
         rj.labelTable = reconTable;
       rj.options.method = gravida::reconstructionMethod(reconMethod);
-      rj.options.fit = reconFit == "plane" ? gravida::MlsFit::Plane : gravida::MlsFit::Sphere;
+      rj.options.fit = gravida::mlsFit(reconFit);
       rj.outputFolder = reconOut;
       gravida::TerminalProgress bar(quiet);
       gravida::runReconstructJob(rj, std::cout, bar.callback("reconstruct"));

@@ -1041,6 +1041,23 @@ ReconstructionMethod reconstructionMethod(const std::string& name)
     "reconstruction method '" + name + "' is not mls, poisson, mc or slicer");
 }
 
+std::string toString(MlsFit f)
+{
+  return f == MlsFit::Sphere ? "sphere" : "plane";
+}
+
+MlsFit mlsFit(const std::string& name)
+{
+  for (MlsFit f : { MlsFit::Sphere, MlsFit::Plane })
+  {
+    if (toString(f) == name)
+    {
+      return f;
+    }
+  }
+  throw std::invalid_argument("MLS fit '" + name + "' is not sphere or plane");
+}
+
 ReconstructionOptions resolvedOptions(const ReconstructionOptions& options, const ImageGeometry& grid)
 {
   ReconstructionOptions o = options;

@@ -45,6 +45,10 @@ enum class MlsFit
 std::string toString(ReconstructionMethod m);
 /// The method named by toString; throws std::invalid_argument for another name.
 ReconstructionMethod reconstructionMethod(const std::string& name);
+/// "sphere" or "plane".
+std::string toString(MlsFit f);
+/// The fit named by toString; throws std::invalid_argument for another name.
+MlsFit mlsFit(const std::string& name);
 
 struct ReconstructionOptions
 {

@@ -3,7 +3,7 @@
 //   build/tests/benchmarks/gravida_reconstruction_benchmark [--ga 32] [--noisy] [--only LABEL] [--where]
 //     [--method mls --method poisson ...]   (default: mls, poisson, slicer, mc)
 //   or --write-labels FILE.nrrd to write the label map measured (with --noisy, the noisy one) and stop,
-//   --adaptive-support measures with the locally adapted support (ReconstructionOptions);
+//   --fit sphere|plane and --adaptive-support measure with those options (as `gravida reconstruct`);
 //   or --floor for the least work the method asks on the whole phantom (one kD-tree and one
 //   k-nearest PCA pass over every sample) against Slicer's whole chain, timed in the same run,
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
@@ -13,11 +13,11 @@
 // wall time, with the ratios to Slicer's chain measured in the same run.
 #include "BoundarySampling.h"
 #include "ImageIO.h"
+#include "ImplicitSurfaceMesher.h"
 #include "LabelHistogram.h"
 #include "MlsSurface.h"
-#include "PointCloudIndex.h"
-#include "ImplicitSurfaceMesher.h"
 #include "PhantomImaging.h"
+#include "PointCloudIndex.h"
 #include "TissueReconstruction.h"
 #include "UteroFetalPhantom.h"
 #include "VtkMeshConversion.h"
@@ -229,6 +229,7 @@ int main(int argc, char** argv)
   const char* writeLabels = nullptr;
   bool floor = false;
   bool adaptive = false;
+  MlsFit fit = MlsFit::Sphere;
   std::vector<ReconstructionMethod> methods;
   for (int i = 1; i < argc; ++i)
   {
@@ -244,6 +245,8 @@ int main(int argc, char** argv)
       methods.push_back(reconstructionMethod(argv[++i]));
     else if (!std::strcmp(argv[i], "--all"))
       all = true;
+    else if (!std::strcmp(argv[i], "--fit") && i + 1 < argc)
+      fit = mlsFit(argv[++i]);
     else if (!std::strcmp(argv[i], "--adaptive-support"))
       adaptive = true;
     else if (!std::strcmp(argv[i], "--floor"))
@@ -341,6 +344,7 @@ int main(int argc, char** argv)
     {
       ReconstructionOptions o;
       o.adaptiveSupport = adaptive;
+      o.fit = fit;
       o.method = m;
       const auto t0 = std::chrono::steady_clock::now();
       const auto surfaces = reconstructTissues(labels,
@@ -402,6 +406,7 @@ int main(int argc, char** argv)
   {
     ReconstructionOptions o;
     o.adaptiveSupport = adaptive;
+    o.fit = fit;
     o.method = m;
     const auto t0 = std::chrono::steady_clock::now();
     const auto surfaces = reconstructTissues(labels, values, o);
