@@ -3,7 +3,8 @@
 //   build/tests/benchmarks/gravida_reconstruction_benchmark [--ga 32] [--noisy] [--only LABEL] [--where]
 //     [--method mls --method poisson ...]   (default: mls, poisson, slicer, mc)
 //   or --write-labels FILE.nrrd to write the label map measured (with --noisy, the noisy one) and stop,
-//   --fit sphere|plane and --adaptive-support measure with those options (as `gravida reconstruct`);
+//   --fit sphere|plane, --adaptive-support, --k N and --support MM measure with those options (as
+//   `gravida reconstruct`);
 //   or --floor for the least work the method asks on the whole phantom (one kD-tree and one
 //   k-nearest PCA pass over every sample) against Slicer's whole chain, timed in the same run,
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
@@ -228,8 +229,8 @@ int main(int argc, char** argv)
   bool all = false;
   const char* writeLabels = nullptr;
   bool floor = false;
-  bool adaptive = false;
-  MlsFit fit = MlsFit::Sphere;
+  // The options --fit, --adaptive-support, --k and --support set, as `gravida reconstruct`.
+  ReconstructionOptions chosenOptions;
   std::vector<ReconstructionMethod> methods;
   for (int i = 1; i < argc; ++i)
   {
@@ -246,9 +247,13 @@ int main(int argc, char** argv)
     else if (!std::strcmp(argv[i], "--all"))
       all = true;
     else if (!std::strcmp(argv[i], "--fit") && i + 1 < argc)
-      fit = mlsFit(argv[++i]);
+      chosenOptions.fit = mlsFit(argv[++i]);
     else if (!std::strcmp(argv[i], "--adaptive-support"))
-      adaptive = true;
+      chosenOptions.adaptiveSupport = true;
+    else if (!std::strcmp(argv[i], "--k") && i + 1 < argc)
+      chosenOptions.neighbours = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--support") && i + 1 < argc)
+      chosenOptions.support = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--floor"))
       floor = true;
     else if (!std::strcmp(argv[i], "--write-labels") && i + 1 < argc)
@@ -342,9 +347,7 @@ int main(int argc, char** argv)
     // tissues, so only the meshing column adds up; the wall time is the honest total.
     for (ReconstructionMethod m : methods)
     {
-      ReconstructionOptions o;
-      o.adaptiveSupport = adaptive;
-      o.fit = fit;
+      ReconstructionOptions o = chosenOptions;
       o.method = m;
       const auto t0 = std::chrono::steady_clock::now();
       const auto surfaces = reconstructTissues(labels,
@@ -404,9 +407,7 @@ int main(int argc, char** argv)
   std::map<std::string, std::map<Tissue, Figures>> results;
   for (ReconstructionMethod m : methods)
   {
-    ReconstructionOptions o;
-    o.adaptiveSupport = adaptive;
-    o.fit = fit;
+    ReconstructionOptions o = chosenOptions;
     o.method = m;
     const auto t0 = std::chrono::steady_clock::now();
     const auto surfaces = reconstructTissues(labels, values, o);
