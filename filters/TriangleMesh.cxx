@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
+#include <unordered_map>
 
 namespace gravida
 {
@@ -202,8 +203,9 @@ MeshProperties computeMeshProperties(const TriangleMesh& mesh)
 
 namespace
 {
-// Keeps the components (through shared vertices) for which keep(|enclosed volume|, largest
-// |volume| of all components) holds; returns how many were removed. Unused points are dropped.
+// Keeps the components (through shared vertices) for which keep(root, signed enclosed volume,
+// largest |volume| of all components) holds, the root being any vertex of the component in
+// `sets`; returns how many were removed. Unused points are dropped.
 template<typename Keep>
 std::size_t filterComponents(TriangleMesh& mesh, Keep keep)
 {
@@ -233,7 +235,7 @@ std::size_t filterComponents(TriangleMesh& mesh, Keep keep)
     if (!seen[r])
     {
       seen[r] = 1;
-      keepRoot[r] = keep(std::abs(volume[r]), largest);
+      keepRoot[r] = keep(sets, r, volume[r], largest);
       removed += keepRoot[r] ? 0 : 1;
     }
   }
@@ -268,18 +270,68 @@ std::size_t filterComponents(TriangleMesh& mesh, Keep keep)
 
 std::size_t removeSmallComponents(TriangleMesh& mesh, double minVolume)
 {
-  return filterComponents(mesh, [minVolume](double v, double) { return v >= minVolume; });
+  return filterComponents(mesh,
+    [minVolume](DisjointSets&, int, double v, double) { return std::abs(v) >= minVolume; });
 }
 
 std::size_t keepLargestComponent(TriangleMesh& mesh)
 {
   bool taken = false;
   return filterComponents(mesh,
-    [&taken](double v, double largest)
+    [&taken](DisjointSets&, int, double v, double largest)
     {
-      const bool keep = !taken && v == largest;
+      const bool keep = !taken && std::abs(v) == largest;
       taken = taken || keep;
       return keep;
+    });
+}
+
+std::size_t removeComponentsIf(TriangleMesh& mesh,
+  double largestAsked,
+  const std::function<bool(const TriangleMesh&, double)>& drop)
+{
+  // The triangles of each component asked about, gathered in one pass when first needed.
+  std::vector<std::vector<int>> trianglesOf;
+  std::vector<int> slot;
+  return filterComponents(mesh,
+    [&](DisjointSets& sets, int root, double v, double)
+    {
+      if (std::abs(v) >= largestAsked)
+      {
+        return true;
+      }
+      if (slot.empty())
+      {
+        slot.assign(mesh.points.size(), -1);
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        {
+          const int r = sets.find(mesh.triangles[t][0]);
+          if (slot[r] < 0)
+          {
+            slot[r] = static_cast<int>(trianglesOf.size());
+            trianglesOf.emplace_back();
+          }
+          trianglesOf[slot[r]].push_back(static_cast<int>(t));
+        }
+      }
+      TriangleMesh piece;
+      std::unordered_map<int, int> index;
+      for (int t : trianglesOf[slot[root]])
+      {
+        std::array<int, 3> nt;
+        for (int k = 0; k < 3; ++k)
+        {
+          const int old = mesh.triangles[t][k];
+          const auto [it, added] = index.try_emplace(old, static_cast<int>(piece.points.size()));
+          if (added)
+          {
+            piece.points.push_back(mesh.points[old]);
+          }
+          nt[k] = it->second;
+        }
+        piece.triangles.push_back(nt);
+      }
+      return !drop(piece, v);
     });
 }
 

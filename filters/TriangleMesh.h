@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace gravida
@@ -45,6 +46,14 @@ MeshProperties computeMeshProperties(const TriangleMesh& mesh);
 /// Removes connected components (through shared vertices) whose enclosed volume is below
 /// `minVolume` in magnitude; returns how many were removed. Unused points are dropped.
 std::size_t removeSmallComponents(TriangleMesh& mesh, double minVolume);
+
+/// Removes the connected components (through shared vertices) for which drop(piece, signed
+/// volume) holds, the piece being the component as a mesh of its own (positive volume: an outer
+/// surface, negative: a cavity's, for an outward mesh). Components enclosing `largestAsked` mm^3
+/// or more are kept without asking. Returns how many were removed; unused points are dropped.
+std::size_t removeComponentsIf(TriangleMesh& mesh,
+  double largestAsked,
+  const std::function<bool(const TriangleMesh& piece, double signedVolume)>& drop);
 
 /// Keeps only the component that encloses the largest volume (the outer surface of a shell such as
 /// the uterine wall, whose mesh also holds its inner surface); returns how many were removed.

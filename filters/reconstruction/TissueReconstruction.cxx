@@ -2,6 +2,7 @@
 
 #include "BoundarySampling.h"
 #include "LabelHistogram.h"
+#include "MeshVoxelization.h"
 #include "MlsSurface.h"
 #include "PartitionMesher.h"
 #include "PointCloudIndex.h"
@@ -909,18 +910,90 @@ std::string millimetres(double x)
   return s.str();
 }
 
-// Pieces smaller than a speck are noise of the implicit function, not anatomy.
-TriangleMesh withoutSpeckPieces(TriangleMesh mesh,
+// Whether the voxel centres a piece of `label`'s mesh encloses hold the label (an outer
+// surface) or another (a cavity's).
+bool supportedBySegmentation(const TriangleMesh& piece,
+  double signedVolume,
   const LabelMap& labels,
+  LabelValue label)
+{
+  const ImageGeometry& g = labels.geometry;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& p : piece.points)
+  {
+    const Eigen::Vector3d ijk = g.worldToIndex(p);
+    lo = lo.cwiseMin(ijk);
+    hi = hi.cwiseMax(ijk);
+  }
+  std::array<int, 3> first{}, last{};
+  for (int d = 0; d < 3; ++d)
+  {
+    first[d] = std::max(0, static_cast<int>(std::ceil(lo[d])));
+    last[d] = std::min(g.size[d] - 1, static_cast<int>(std::floor(hi[d])));
+    if (last[d] < first[d])
+    {
+      return false; // no voxel centre inside at all
+    }
+  }
+  ImageGeometry sub = g;
+  sub.origin = g.indexToWorld(Eigen::Vector3d(first[0], first[1], first[2]));
+  for (int d = 0; d < 3; ++d)
+  {
+    sub.size[d] = last[d] - first[d] + 1;
+  }
+  const BinaryVolume inside = voxelizeMesh(piece, sub);
+  const bool outer = signedVolume > 0;
+  for (int k = 0; k < sub.size[2]; ++k)
+  {
+    for (int j = 0; j < sub.size[1]; ++j)
+    {
+      for (int i = 0; i < sub.size[0]; ++i)
+      {
+        if (inside.at(i, j, k) &&
+            (labels.at(first[0] + i, first[1] + j, first[2] + k) == label) == outer)
+        {
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+} // namespace
+
+std::size_t removeUnsupportedPieces(TriangleMesh& mesh, const LabelMap& labels, LabelValue label)
+{
+  return removeComponentsIf(mesh,
+    UnsupportedPieceVoxels * labels.geometry.voxelVolume(),
+    [&](const TriangleMesh& piece, double volume)
+    { return !supportedBySegmentation(piece, volume, labels, label); });
+}
+
+namespace
+{
+
+// Pieces smaller than a speck are noise of the implicit function, not anatomy; so are pieces the
+// segmentation does not support (removeUnsupportedPieces).
+TriangleMesh withoutStrayPieces(TriangleMesh mesh,
+  const LabelMap& labels,
+  LabelValue label,
   std::size_t speckVoxels,
   std::vector<std::string>& warnings)
 {
-  const std::size_t dropped =
-    removeSmallComponents(mesh, speckVoxels * labels.geometry.voxelVolume());
+  const double voxel = labels.geometry.voxelVolume();
+  const std::size_t dropped = removeSmallComponents(mesh, speckVoxels * voxel);
   if (dropped)
   {
     warnings.push_back(std::to_string(dropped) + " mesh pieces smaller than " +
                        std::to_string(speckVoxels) + " voxels were dropped");
+  }
+  const std::size_t unsupported = removeUnsupportedPieces(mesh, labels, label);
+  if (unsupported)
+  {
+    warnings.push_back(std::to_string(unsupported) +
+                       " mesh pieces that enclose none of the label's voxels (or cavities that "
+                       "enclose only its own) were dropped");
   }
   return mesh;
 }
@@ -985,7 +1058,8 @@ std::vector<TriangleMesh> mlsMeshes(const TissuePartition& partition,
   warnings.assign(tissues.size(), {});
   for (std::size_t t = 0; t < tissues.size(); ++t)
   {
-    meshes[t] = withoutSpeckPieces(std::move(meshes[t]), labels, o.speckVoxels, warnings[t]);
+    meshes[t] = withoutStrayPieces(
+      std::move(meshes[t]), labels, tissues[t].label, o.speckVoxels, warnings[t]);
   }
   return meshes;
 }
@@ -998,8 +1072,11 @@ bool meshByPoisson(TissueSurface& s,
 {
   try
   {
-    s.mesh = withoutSpeckPieces(
-      poissonSurface(ts.points, ts.normals, o.resolution), labels, o.speckVoxels, s.warnings);
+    s.mesh = withoutStrayPieces(poissonSurface(ts.points, ts.normals, o.resolution),
+      labels,
+      ts.label,
+      o.speckVoxels,
+      s.warnings);
   }
   catch (const std::exception& e)
   {

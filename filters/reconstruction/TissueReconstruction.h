@@ -94,6 +94,14 @@ struct TissueSurface
   std::vector<std::string> warnings;
 };
 
+/// Removes the pieces (connected components) of `label`'s mesh that the segmentation does not
+/// support: an outer surface that encloses none of the label's voxel centres, or a cavity that
+/// encloses only the label's own. On a jagged segmentation the implicit function can close a
+/// bubble of fluid inside a thin layer of skin; no fluid voxel lies in it. Pieces enclosing
+/// UnsupportedPieceVoxels voxels or more are kept without looking. Returns how many were removed.
+constexpr double UnsupportedPieceVoxels = 10000;
+std::size_t removeUnsupportedPieces(TriangleMesh& mesh, const LabelMap& labels, LabelValue label);
+
 /// Reconstructs the given labels (every non-zero label present when empty). A label absent from
 /// the map, or one that has too few samples for a surface, gives a warning and no mesh.
 std::vector<TissueSurface> reconstructTissues(const LabelMap& labels, std::vector<LabelValue> which,

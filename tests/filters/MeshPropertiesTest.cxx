@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 
 using namespace gravida;
 
@@ -99,4 +100,48 @@ TEST(MeshProperties, SphereVolumeAndAreaConverge)
   EXPECT_TRUE(p.closed);
   EXPECT_NEAR(p.signedVolume, 4.0 / 3.0 * M_PI * 1000, 0.002 * 4.0 / 3.0 * M_PI * 1000);
   EXPECT_NEAR(p.area, 4 * M_PI * 100, 0.002 * 4 * M_PI * 100);
+}
+
+TEST(MeshProperties, ComponentsAreRemovedByWhatTheyAre)
+{
+  // Three spheres: r = 10 outward at the origin, r = 2 outward at x = 30, and r = 3 turned
+  // inside out (a cavity) at x = -30. The predicate sees each small one as a mesh of its own
+  // with the sign of its volume; the large one is above the size asked about.
+  using gravida::testing::icosphere;
+  TriangleMesh mesh = icosphere(10, 3);
+  auto add = [&mesh](TriangleMesh s, const Eigen::Vector3d& at, bool inward)
+  {
+    for (auto& p : s.points)
+    {
+      p += at;
+    }
+    if (inward)
+    {
+      flipOrientation(s);
+    }
+    appendMesh(mesh, s);
+  };
+  add(icosphere(2, 3), Eigen::Vector3d(30, 0, 0), false);
+  add(icosphere(3, 3), Eigen::Vector3d(-30, 0, 0), true);
+  int asked = 0;
+  const std::size_t removed = removeComponentsIf(mesh,
+    1000, // mm^3: the r = 10 sphere (4189 mm^3) is not asked about
+    [&asked](const TriangleMesh& piece, double volume)
+    {
+      ++asked;
+      EXPECT_EQ(piece.triangles.size(), 20u * 64u);
+      EXPECT_TRUE(computeMeshProperties(piece).closed);
+      const Eigen::Vector3d c = std::accumulate(piece.points.begin(),
+                                  piece.points.end(),
+                                  Eigen::Vector3d(Eigen::Vector3d::Zero())) /
+                                static_cast<double>(piece.points.size());
+      EXPECT_NEAR(volume, c.x() > 0 ? 4.0 / 3.0 * M_PI * 8 : -4.0 / 3.0 * M_PI * 27, 0.05 * 113);
+      return volume < 0; // the cavity goes
+    });
+  EXPECT_EQ(asked, 2);
+  EXPECT_EQ(removed, 1u);
+  const MeshProperties p = computeMeshProperties(mesh);
+  EXPECT_EQ(p.components, 2u);
+  EXPECT_TRUE(p.closed);
+  EXPECT_GT(p.signedVolume, 4000);
 }

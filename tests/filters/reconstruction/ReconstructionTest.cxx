@@ -4,6 +4,7 @@
 #include "MlsSurface.h"
 #include "TissueReconstruction.h"
 
+#include "AnalyticMeshes.h"
 #include "TestSupport.h"
 #include "VtkMeshConversion.h"
 
@@ -478,4 +479,55 @@ TEST(TissueReconstruction, AThinSlabKeepsItsVolumeWithTheAdaptiveSupport)
   EXPECT_TRUE(ball.closed);
   EXPECT_NEAR(ball.meshVolume, 4.0 / 3.0 * std::acos(-1.0) * 26 * 26 * 26 - volume,
     0.02 * 4.0 / 3.0 * std::acos(-1.0) * 26 * 26 * 26);
+}
+
+TEST(TissueReconstruction, PiecesTheSegmentationDoesNotHoldAreRemoved)
+{
+  // Label 1 inside r = 12, with a ball of label 2 (r = 2.5) in it at x = +5; 1 mm voxels.
+  ImageGeometry g;
+  g.size = { 40, 40, 40 };
+  g.origin = Eigen::Vector3d::Constant(-19.5 + 0.21);
+  LabelMap m(g, 0);
+  for (int k = 0; k < 40; ++k)
+    for (int j = 0; j < 40; ++j)
+      for (int i = 0; i < 40; ++i)
+      {
+        const Eigen::Vector3d p = g.indexToWorld(Eigen::Vector3d(i, j, k));
+        m.at(i, j, k) = (p - Eigen::Vector3d(5, 0, 0)).norm() < 2.5 ? 2 : p.norm() < 12 ? 1 : 0;
+      }
+  // Label 1's mesh: its outer surface; a bubble in the background; the cavity of label 2; and a
+  // cavity around label 1's own voxels at x = -5.
+  using gravida::testing::icosphere;
+  TriangleMesh mesh = icosphere(12, 3);
+  auto add = [&mesh](double r, const Eigen::Vector3d& at, bool cavity)
+  {
+    TriangleMesh s = icosphere(r, 3);
+    for (auto& p : s.points)
+    {
+      p += at;
+    }
+    if (cavity)
+    {
+      flipOrientation(s);
+    }
+    appendMesh(mesh, s);
+  };
+  add(3, Eigen::Vector3d(0, 0, 16), false);
+  add(3, Eigen::Vector3d(5, 0, 0), true);
+  add(3, Eigen::Vector3d(-5, 0, 0), true);
+  EXPECT_EQ(removeUnsupportedPieces(mesh, m, 1), 2u);
+  const MeshProperties p = computeMeshProperties(mesh);
+  EXPECT_EQ(p.components, 2u);
+  EXPECT_NEAR(p.signedVolume, 4.0 / 3.0 * M_PI * (12 * 12 * 12 - 27), 0.02 * 7238);
+  // Label 2's own outward ball (within its voxels) is held by them; as a cavity it is not.
+  TriangleMesh ball = icosphere(2.2, 3);
+  for (auto& q : ball.points)
+  {
+    q += Eigen::Vector3d(5, 0, 0);
+  }
+  TriangleMesh kept = ball;
+  EXPECT_EQ(removeUnsupportedPieces(kept, m, 2), 0u);
+  flipOrientation(ball);
+  EXPECT_EQ(removeUnsupportedPieces(ball, m, 2), 1u);
+  EXPECT_TRUE(ball.empty());
 }
