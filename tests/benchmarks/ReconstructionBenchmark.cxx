@@ -297,8 +297,9 @@ int main(int argc, char** argv)
   {
     // What seed 001's method cannot do without, for every tissue of the map: the face samples,
     // one kD-tree of them and one pass of k-nearest PCA normals (the method does it three times,
-    // and filters and meshes besides). Against the whole Slicer chain in the same run.
-    const ReconstructionOptions o = resolvedOptions(ReconstructionOptions{}, labels.geometry);
+    // and filters and meshes besides). Against the whole Slicer chain in the same run. With --k,
+    // that k.
+    const ReconstructionOptions o = resolvedOptions(chosenOptions, labels.geometry);
     std::vector<LabelValue> present;
     for (const auto& [v, count] : labelHistogram(labels))
     {
