@@ -348,6 +348,25 @@ public:
     return Labels.at(idx[0], idx[1], idx[2]);
   }
 
+  /// The partition at q when no tissue has a sample within the reach, as nodeFrom gives it
+  /// there: every tissue's function is -h in its voxels and h elsewhere, so q belongs to the
+  /// tissue of its voxel (or the background) with the margin 2h.
+  PartitionNode labelNode(const Eigen::Vector3d& q) const
+  {
+    const LabelValue here = voxelLabel(q);
+    PartitionNode node;
+    node.region = static_cast<std::uint16_t>(Tissues.size());
+    for (std::size_t s = 0; s < Tissues.size(); ++s)
+    {
+      if (Tissues[s].label == here)
+      {
+        node.region = static_cast<std::uint16_t>(s);
+      }
+    }
+    node.margin = static_cast<float>(H + H); // nodeFrom: min(second, h) + h, or 2 x h
+    return node;
+  }
+
   /// The partition at q: the tissue (its index, or the background: the number of tissues) that
   /// q belongs to, and the margin over the best competitor.
   PartitionNode nodeAt(const Eigen::Vector3d& q) const
@@ -448,12 +467,21 @@ public:
           d2[k] = dx * dx + dy * dy + dz * dz;
         }
         std::size_t found = 0;
+        double nearest2 = 1e300;
         for (std::size_t k = 0; k < n; ++k)
         {
           if (d2[k] < h2) // as nanoflann's radius search
           {
             within[found++] = { reachable[k], d2[k] };
+            nearest2 = d2[k] < nearest2 ? d2[k] : nearest2;
           }
+        }
+        if (nearest2 > Reach2)
+        {
+          // No tissue is fitted here (about half the band's nodes): nodeFrom's answer without
+          // scanning the samples.
+          values[p] = labelNode(qs[p]);
+          continue;
         }
         values[p] = nodeFrom(qs[p], near, within, found, z);
       }
