@@ -184,7 +184,7 @@ int main(int argc, char** argv)
     "least a voxel)");
   recon->add_option("--resolution", rj.options.resolution, "Marching grid, mm (default: the finest voxel spacing)");
   recon->add_option("--k", rj.options.neighbours, "Neighbours of the PCA normals (default from the spacing, 50-120)");
-  recon->add_option("--support", rj.options.support, "MLS support h, mm (default 1.6 x the coarsest spacing)");
+  recon->add_option("--support", rj.options.support, "MLS support h, mm (default 1.6 x the coarsest spacing, at least 2.5 x the finest)");
   recon->add_option("--outlier-threshold", rj.options.outlierThreshold, "Final Plane Fit Criterion bound, mm");
   recon->add_option("--format", rj.format, "vtp, stl, ply or obj")->check(CLI::IsMember({ "vtp", "stl", "ply", "obj" }));
   recon->add_option("-o,--output", reconOut, "Output folder")->required();

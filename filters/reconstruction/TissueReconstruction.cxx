@@ -1184,7 +1184,10 @@ ReconstructionOptions resolvedOptions(const ReconstructionOptions& options, cons
   }
   if (o.support == 0)
   {
-    o.support = 1.6 * coarsest;
+    // 1.6 slices across the slices of MRI (6.4 mm at 1 x 1 x 4 mm); on fine isotropic grids
+    // (ultrasound, 0.6 mm) 1.6 voxels hold too few samples to smooth the staircase and a
+    // voxel's jitter, so at least 2.5 voxels: 1.5 mm there (figures in docs/reconstruction.md).
+    o.support = std::max(1.6 * coarsest, 2.5 * finest);
   }
   if (o.outlierThreshold == 0)
   {

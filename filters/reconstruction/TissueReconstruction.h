@@ -56,7 +56,7 @@ struct ReconstructionOptions
   MlsFit fit = MlsFit::Sphere;
   double resolution = 0;       ///< marching grid (mm); 0: the finest voxel spacing
   int neighbours = 0;          ///< k of the PCA normals; 0: 50 for isotropic voxels up to 120
-  double support = 0;          ///< MLS support h (mm); 0: 1.6 x the coarsest spacing
+  double support = 0;          ///< MLS support h (mm); 0: 1.6 x the coarsest spacing, at least 2.5 x the finest
   double outlierThreshold = 0; ///< final Plane Fit Criterion bound (mm); 0: 0.6 x coarsest spacing
   std::size_t speckVoxels = 8; ///< connected pieces of a label smaller than this are specks
   /// mls only: a tissue whose MLS mesh bridges a hole in its sampling wider than this (mm) is
