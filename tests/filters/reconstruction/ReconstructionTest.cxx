@@ -531,3 +531,30 @@ TEST(TissueReconstruction, PiecesTheSegmentationDoesNotHoldAreRemoved)
   EXPECT_EQ(removeUnsupportedPieces(ball, m, 2), 1u);
   EXPECT_TRUE(ball.empty());
 }
+
+TEST(TissueReconstruction, DefaultsFollowTheSpacing)
+{
+  // The defaults of docs/reconstruction.md: 1 x 1 x 4 mm MRI and 0.6 mm isotropic ultrasound.
+  ImageGeometry mri;
+  mri.size = { 10, 10, 10 };
+  mri.spacing = Eigen::Vector3d(1, 1, 4);
+  const ReconstructionOptions m = resolvedOptions({}, mri);
+  EXPECT_DOUBLE_EQ(m.resolution, 1.0);
+  EXPECT_EQ(m.neighbours, 120);
+  EXPECT_DOUBLE_EQ(m.support, 6.4);   // 1.6 slices
+  EXPECT_DOUBLE_EQ(m.outlierThreshold, 2.4);
+  EXPECT_DOUBLE_EQ(m.holeThreshold, 12.8);
+  ImageGeometry us = mri;
+  us.spacing = Eigen::Vector3d::Constant(0.6);
+  const ReconstructionOptions u = resolvedOptions({}, us);
+  EXPECT_DOUBLE_EQ(u.resolution, 0.6);
+  EXPECT_EQ(u.neighbours, 50);
+  EXPECT_DOUBLE_EQ(u.support, 1.5);   // 2.5 voxels, not 1.6 (0.96 mm)
+  EXPECT_DOUBLE_EQ(u.holeThreshold, 10.0);
+  ReconstructionOptions small;
+  small.support = 0.5;
+  EXPECT_THROW(resolvedOptions(small, us), std::invalid_argument);
+  ReconstructionOptions negative;
+  negative.resolution = -1;
+  EXPECT_THROW(resolvedOptions(negative, us), std::invalid_argument);
+}
