@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 
 namespace gravida
 {
@@ -203,6 +202,31 @@ MeshProperties computeMeshProperties(const TriangleMesh& mesh)
 
 namespace
 {
+// The given triangles of `mesh` (in that order) with only the points they use (in the order
+// first used).
+TriangleMesh triangleSubset(const TriangleMesh& mesh, const std::vector<int>& triangles)
+{
+  std::vector<int> newIndex(mesh.points.size(), -1);
+  TriangleMesh out;
+  out.triangles.reserve(triangles.size());
+  for (int i : triangles)
+  {
+    const auto& t = mesh.triangles[i];
+    std::array<int, 3> nt;
+    for (int k = 0; k < 3; ++k)
+    {
+      if (newIndex[t[k]] < 0)
+      {
+        newIndex[t[k]] = static_cast<int>(out.points.size());
+        out.points.push_back(mesh.points[t[k]]);
+      }
+      nt[k] = newIndex[t[k]];
+    }
+    out.triangles.push_back(nt);
+  }
+  return out;
+}
+
 // Keeps the components (through shared vertices) for which keep(root, signed enclosed volume,
 // largest |volume| of all components) holds, the root being any vertex of the component in
 // `sets`; returns how many were removed. Unused points are dropped.
@@ -243,27 +267,15 @@ std::size_t filterComponents(TriangleMesh& mesh, Keep keep)
   {
     return 0;
   }
-  std::vector<int> newIndex(mesh.points.size(), -1);
-  TriangleMesh out;
-  for (const auto& t : mesh.triangles)
+  std::vector<int> kept;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
   {
-    if (!keepRoot[sets.find(t[0])])
+    if (keepRoot[sets.find(mesh.triangles[t][0])])
     {
-      continue;
+      kept.push_back(static_cast<int>(t));
     }
-    std::array<int, 3> nt;
-    for (int k = 0; k < 3; ++k)
-    {
-      if (newIndex[t[k]] < 0)
-      {
-        newIndex[t[k]] = static_cast<int>(out.points.size());
-        out.points.push_back(mesh.points[t[k]]);
-      }
-      nt[k] = newIndex[t[k]];
-    }
-    out.triangles.push_back(nt);
   }
-  mesh = std::move(out);
+  mesh = triangleSubset(mesh, kept);
   return removed;
 }
 } // namespace
@@ -314,23 +326,7 @@ std::size_t removeComponentsIf(TriangleMesh& mesh,
           trianglesOf[slot[r]].push_back(static_cast<int>(t));
         }
       }
-      TriangleMesh piece;
-      std::unordered_map<int, int> index;
-      for (int t : trianglesOf[slot[root]])
-      {
-        std::array<int, 3> nt;
-        for (int k = 0; k < 3; ++k)
-        {
-          const int old = mesh.triangles[t][k];
-          const auto [it, added] = index.try_emplace(old, static_cast<int>(piece.points.size()));
-          if (added)
-          {
-            piece.points.push_back(mesh.points[old]);
-          }
-          nt[k] = it->second;
-        }
-        piece.triangles.push_back(nt);
-      }
+      const TriangleMesh piece = triangleSubset(mesh, trianglesOf[slot[root]]);
       return !drop(piece, v);
     });
 }
