@@ -34,7 +34,8 @@ find_package(VTK REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonTransforms
   FiltersCore FiltersGeneral FiltersModeling FiltersSources
   IOGeometry IOPLY IOXML IOLegacy
-  RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle IOImage)
+  RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle IOImage
+  ImagingStencil) # the voxelisation benchmark's comparison
 
 enable_testing()
 

@@ -23,7 +23,8 @@ namespace
 // One slice of an image with labels blended over it (either may be null), at true aspect.
 template <typename LabelVolume>
 void renderSlice(const IntensityImage* image, const LabelVolume* labels, const LabelTable& table,
-  const std::string& plane, int index, double opacity, const std::filesystem::path& output)
+  const std::string& plane, int index, double opacity, const std::filesystem::path& output,
+  double pixel = 0)
 {
   const ImageGeometry& g = image ? image->geometry : labels->geometry;
   // In-plane axes (u, v) and the slice axis w, in index space.
@@ -55,8 +56,8 @@ void renderSlice(const IntensityImage* image, const LabelVolume* labels, const L
     std::nth_element(sorted.begin(), sorted.begin() + n * 995 / 1000, sorted.end());
     hi = std::max(lo + 1e-3f, sorted[n * 995 / 1000]);
   }
-  // Square output pixels of the finer in-plane spacing.
-  const double px = std::min(g.spacing[u], g.spacing[v]);
+  // Square output pixels of the finer in-plane spacing (or the size asked).
+  const double px = pixel > 0 ? pixel : std::min(g.spacing[u], g.spacing[v]);
   const int W = static_cast<int>(std::lround(g.size[u] * g.spacing[u] / px));
   const int H = static_cast<int>(std::lround(g.size[v] * g.spacing[v] / px));
   vtkNew<vtkImageData> out;
@@ -159,9 +160,9 @@ void runSnapshot(const SnapshotJob& job)
 }
 
 void writeLabelSlicePng(const ImageVolume<std::uint8_t>& labels, const LabelTable& table,
-  const std::string& plane, int index, const std::filesystem::path& output)
+  const std::string& plane, int index, const std::filesystem::path& output, double pixel)
 {
-  renderSlice<ImageVolume<std::uint8_t>>(nullptr, &labels, table, plane, index, 1.0, output);
+  renderSlice<ImageVolume<std::uint8_t>>(nullptr, &labels, table, plane, index, 1.0, output, pixel);
 }
 
 } // namespace gravida

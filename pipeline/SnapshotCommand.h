@@ -27,8 +27,9 @@ struct SnapshotJob
 void runSnapshot(const SnapshotJob& job);
 
 /// One slice (index -1: the middle) of a one-byte label grid, the voxel model, in the table's
-/// colours, at true aspect, as radiologists read it.
+/// colours, at true aspect, as radiologists read it; square pixels of `pixel` mm (0: the finer
+/// in-plane spacing).
 void writeLabelSlicePng(const ImageVolume<std::uint8_t>& labels, const LabelTable& table,
-  const std::string& plane, int index, const std::filesystem::path& output);
+  const std::string& plane, int index, const std::filesystem::path& output, double pixel = 0);
 
 } // namespace gravida

@@ -229,7 +229,9 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
       { "coronal", int(std::lround(ci.y())) }, { "sagittal", int(std::lround(ci.x())) } };
     for (const auto& [plane, index] : planes)
     {
-      writeLabelSlicePng(vm.labels, present, plane, index, dir / (std::string(plane) + ".png"));
+      // Pixels of a millimetre at most: a coarse grid is drawn large enough to read.
+      writeLabelSlicePng(vm.labels, present, plane, index, dir / (std::string(plane) + ".png"),
+        std::min({ 1.0, g.spacing[0], g.spacing[1], g.spacing[2] }));
     }
   }
   nlohmann::json doc;

@@ -107,13 +107,20 @@ void distanceTransform1D(const double* f,
 
 void forEachInsideSpan(const TriangleMesh& mesh,
   const ImageGeometry& grid,
-  const std::function<void(std::size_t column, int k0, int k1)>& span)
+  const std::function<void(std::size_t column, int k0, int k1)>& span,
+  int axis)
 {
   if (grid.voxelCount() == 0)
   {
     throw std::invalid_argument("voxelizeMesh: the grid has no voxels.");
   }
-  const int nx = grid.size[0], ny = grid.size[1], nz = grid.size[2];
+  if (axis < 0 || axis > 2)
+  {
+    throw std::invalid_argument("forEachInsideSpan: the axis must be 0, 1 or 2.");
+  }
+  // The index axes in cyclic order with the ray's last (a rotation: orientation kept).
+  const int p0 = (axis + 1) % 3, p1 = (axis + 2) % 3;
+  const int nx = grid.size[std::size_t(p0)], ny = grid.size[std::size_t(p1)], nz = grid.size[std::size_t(axis)];
   std::vector<Eigen::Vector3d> u(mesh.points.size());
   const Eigen::Matrix3d toIndex = grid.indexToWorldMatrix().inverse();
   for (std::size_t i = 0; i < u.size(); ++i)
@@ -123,7 +130,8 @@ void forEachInsideSpan(const TriangleMesh& mesh,
       throw std::invalid_argument(
         "voxelizeMesh: vertex " + std::to_string(i) + " has a non-finite coordinate.");
     }
-    u[i] = toIndex * (mesh.points[i] - grid.origin);
+    const Eigen::Vector3d q = toIndex * (mesh.points[i] - grid.origin);
+    u[i] = Eigen::Vector3d(q[p0], q[p1], q[axis]);
   }
   // A reflection in the grid's axes turns the orientation seen in index space around; the filling
   // below only needs the winding number to be non-zero, so it does not matter which way.

@@ -24,12 +24,16 @@ using BinaryVolume = ImageVolume<std::uint8_t>;
 /// and columns. Throws std::invalid_argument on an empty grid or a non-finite vertex.
 BinaryVolume voxelizeMesh(const TriangleMesh& mesh, const ImageGeometry& grid);
 
-/// The inside voxel centres of voxelizeMesh as spans of a column: span(column, k0, k1) for the
-/// centres k0..k1 of column i + nx * j (called in parallel for different columns, possibly several
-/// times for one column). For painting labels straight into a grid of one's own.
+/// The inside voxel centres of voxelizeMesh as spans of a column along the grid's index axis
+/// `axis` (0, 1 or 2): span(column, k0, k1) for the centres k0..k1 along that axis of column
+/// a + n_a * b, a and b the indices along the next two axes in cyclic order (axis 2: i + nx * j;
+/// axis 0: j + ny * k, whose spans are contiguous in memory). Called in parallel for different
+/// columns, possibly several times for one column. For painting labels straight into a grid of
+/// one's own.
 void forEachInsideSpan(const TriangleMesh& mesh,
   const ImageGeometry& grid,
-  const std::function<void(std::size_t column, int k0, int k1)>& span);
+  const std::function<void(std::size_t column, int k0, int k1)>& span,
+  int axis = 2);
 
 /// Squared Euclidean distance (mm^2, the grid's spacing) from every voxel centre to the nearest
 /// voxel with a non-zero value (0 on such voxels, +infinity when there is none). Exact, separable

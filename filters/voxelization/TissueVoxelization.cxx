@@ -2,6 +2,8 @@
 
 #include "MeshVoxelization.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -56,11 +58,17 @@ VoxelLabels voxelizeTissues(const std::vector<VoxelTissue>& tissues,
   {
     f[t].label = tissues[t].label;
     f[t].name = tissues[t].name;
+    // Volume and area only (computeMeshProperties's edge sort would cost more memory than a
+    // coarse grid).
     for (const auto& m : tissues[t].meshes)
     {
-      const MeshProperties p = computeMeshProperties(m);
-      f[t].meshVolume += p.signedVolume;
-      f[t].meshArea += p.area;
+      f[t].meshVolume += signedVolume(m);
+      for (const auto& tri : m.triangles)
+      {
+        f[t].meshArea += 0.5 * (m.points[std::size_t(tri[1])] - m.points[std::size_t(tri[0])])
+                                 .cross(m.points[std::size_t(tri[2])] - m.points[std::size_t(tri[0])])
+                                 .norm();
+      }
     }
   }
   // Painting order: lowest priority first; among equal ones the larger volume, then the lower
@@ -121,22 +129,21 @@ VoxelLabels voxelizeTissues(const std::vector<VoxelTissue>& tissues,
       ImageGeometry sub = geometry;
       sub.size = { i1[0] - i0[0] + 1, i1[1] - i0[1] + 1, i1[2] - i0[2] + 1 };
       sub.origin = geometry.indexToWorld(Eigen::Vector3d(i0[0], i0[1], i0[2]));
-      const std::size_t subNx = std::size_t(sub.size[0]);
+      const std::size_t subNy = std::size_t(sub.size[1]);
       std::atomic<std::size_t> inside{ 0 };
       const std::uint8_t value = tissues[t].label;
+      // Rays along x: each span is a run of consecutive bytes of the grid.
       forEachInsideSpan(mesh,
         sub,
         [&](std::size_t column, int k0, int k1)
         {
-          const std::size_t i = std::size_t(i0[0]) + column % subNx;
-          const std::size_t j = std::size_t(i0[1]) + column / subNx;
-          std::uint8_t* base = labels.data.data() + i + nx * j;
-          for (int k = k0; k <= k1; ++k)
-          {
-            base[nx * ny * std::size_t(i0[2] + k)] = value;
-          }
+          const std::size_t j = std::size_t(i0[1]) + column % subNy;
+          const std::size_t k = std::size_t(i0[2]) + column / subNy;
+          std::uint8_t* row = labels.data.data() + nx * (j + ny * k) + std::size_t(i0[0]);
+          std::fill(row + k0, row + k1 + 1, value);
           inside += std::size_t(k1 - k0 + 1);
-        });
+        },
+        0);
       f[t].insideVoxels += inside;
     }
   }

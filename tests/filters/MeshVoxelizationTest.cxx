@@ -82,6 +82,46 @@ TEST(MeshVoxelization, SphereOnAnObliqueGridAgreesWithTheSphere)
   EXPECT_NEAR(volume, 4.0 / 3.0 * M_PI * R * R * R, 0.01 * 4.0 / 3.0 * M_PI * R * R * R);
 }
 
+TEST(MeshVoxelization, RaysAlongAnyAxisFindTheSameCentres)
+{
+  // The same inside centres whichever axis the rays run along, on a cube through voxel centres
+  // (every face, edge and corner degenerate) and a torus on an oblique anisotropic grid.
+  const Eigen::Matrix3d oblique = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const std::pair<TriangleMesh, ImageGeometry> cases[] = {
+    { box({ 2, 2, 2 }, { 7, 6, 5 }), grid({ 0, 0, 0 }, { 1, 1, 1 }, { 10, 9, 8 }) },
+    { gravida::testing::torus(10, 4, 48, 24), grid({ -16, -16, -8 }, { 0.7, 0.9, 0.5 }, { 46, 36, 34 }, oblique) },
+  };
+  for (const auto& [mesh, g] : cases)
+  {
+    std::vector<std::vector<char>> inside(3, std::vector<char>(g.voxelCount(), 0));
+    const std::size_t n[3] = { std::size_t(g.size[0]), std::size_t(g.size[1]), std::size_t(g.size[2]) };
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+      forEachInsideSpan(mesh, g,
+        [&](std::size_t column, int k0, int k1)
+        {
+          for (int k = k0; k <= k1; ++k)
+          {
+            std::size_t idx[3];
+            idx[a1] = column % n[a1];
+            idx[a2] = column / n[a1];
+            idx[axis] = std::size_t(k);
+            inside[std::size_t(axis)][idx[0] + n[0] * (idx[1] + n[1] * idx[2])] = 1;
+          }
+        },
+        axis);
+    }
+    const auto count = std::count(inside[2].begin(), inside[2].end(), 1);
+    EXPECT_GE(count, 60); // the cube: 5 x 4 x 3 centres, half-open along every axis
+    EXPECT_TRUE(inside[0] == inside[2]);
+    EXPECT_TRUE(inside[1] == inside[2]);
+  }
+  EXPECT_THROW(forEachInsideSpan(box({ 0, 0, 0 }, { 1, 1, 1 }), grid({ 0, 0, 0 }, { 1, 1, 1 }, { 2, 2, 2 }),
+                 [](std::size_t, int, int) {}, 3),
+    std::invalid_argument);
+}
+
 TEST(MeshVoxelization, NonFiniteVertexAndEmptyGridAreRefused)
 {
   TriangleMesh m = box({ 0, 0, 0 }, { 1, 1, 1 });
