@@ -33,6 +33,10 @@ struct Box3
     return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
   }
   bool valid() const { return (lo.array() <= hi.array()).all(); }
+  bool intersects(const Box3& b) const
+  {
+    return (lo.array() <= b.hi.array()).all() && (b.lo.array() <= hi.array()).all();
+  }
   /// Distance to the box from outside (0 inside): a lower bound of the distance to anything in it.
   double distanceOutside(const Eigen::Vector3d& p) const
   {

@@ -191,6 +191,7 @@ void runSimulateJob(const SimulateJob& job, std::ostream& log, const ProgressCal
   doc["angle_deg"] = options.posture == Posture::Standing && !job.bvh ? options.angleDegrees : 0.0;
   doc["bvh"] = job.bvh ? job.bvh->string() : "";
   doc["ufu_rotation_deg"] = rep.ufuRotationDegrees;
+  doc["keep_clear_of_skeleton"] = options.keepClearOfSkeleton;
   doc["converged"] = rep.converged;
   doc["steps"] = rep.steps;
   doc["dynamic_steps"] = rep.dynamicSteps;
@@ -235,6 +236,18 @@ void runSimulateJob(const SimulateJob& job, std::ostream& log, const ProgressCal
     { "cg_tolerance", options.solver.cgTolerance },
     { "settle_force_tolerance", options.settle.forceTolerance },
     { "settle_motion_tolerance_mm", options.settle.motionTolerance } };
+  auto overlaps = [](const std::vector<BoneOverlap>& v)
+  {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& b : v)
+    {
+      a.push_back({ { "bone", b.bone }, { "points", b.points }, { "depth_mm", b.depth } });
+    }
+    return a;
+  };
+  doc["uterus_inside_bone"] = { { "tissue", rep.uterusTissue },
+    { "at_rest", overlaps(rep.boneOverlapBefore) },
+    { "end", overlaps(rep.boneOverlapAfter) } };
   doc["max_displacement_mm"] = rep.maxDisplacement;
   doc["far_points_moved"] = rep.farPointsMoved;
   doc["fixed_beyond_mm"] = options.fixedBeyond;

@@ -169,7 +169,8 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
       { "mass_g", volume * t.density * 1e-3 },
       { "mesh_volume_ml", fig.meshVolume / 1000.0 },
       { "inside_voxel_volume_ml", double(fig.insideVoxels) * voxelMl },
-      { "taken_by_higher_priorities_ml", double(fig.insideVoxels - std::min(fig.insideVoxels, fig.voxels)) * voxelMl },
+      { "taken_by_higher_priorities_ml", double(fig.unionVoxels - std::min(fig.unionVoxels, fig.voxels)) * voxelMl },
+      { "overlap_of_its_own_meshes_ml", double(fig.insideVoxels - fig.unionVoxels) * voxelMl },
       { "volume_within_a_tenth_voxel_layer", fig.volumeAgrees },
       { "properties", props } });
   }

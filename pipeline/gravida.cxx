@@ -195,6 +195,8 @@ int main(int argc, char** argv)
     ->check(CLI::IsMember({ "standing", "supine" }));
   simulate->add_option("--angle", simJob.options.angleDegrees,
     "Rotation of the UFU about the femoral-head axis, degrees, fundus forward (default 35)");
+  simulate->add_flag("--through-bone", [&](std::int64_t) { simJob.options.keepClearOfSkeleton = false; },
+    "Turn by --angle even where the uterus enters the skeleton (default: turn less, as far as it stays clear)");
   simulate->add_option("--bvh", simBvh, "The UFU's motion as a BVH file instead of --angle");
   simulate->add_option("--young", simJob.options.material.youngModulus,
     "Young's modulus of the trunk, kPa (default 20)");

@@ -15,7 +15,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
+#include <unordered_set>
 #include <sstream>
 
 namespace gravida
@@ -243,6 +245,119 @@ void PostureOptions::validate() const
   }
 }
 
+/// The bones as signed-distance fields with their boxes, built once and asked many times.
+class BoneSet
+{
+public:
+  explicit BoneSet(const std::vector<NamedMesh>& skeleton)
+  {
+    for (const auto& bone : skeleton)
+    {
+      if (bone.mesh.points.empty())
+      {
+        continue;
+      }
+      Bone b{ bone.name, Box3(), &bone.mesh, nullptr };
+      for (const auto& p : bone.mesh.points)
+      {
+        b.box.extend(p);
+      }
+      bones.push_back(std::move(b));
+    }
+  }
+  bool empty() const { return bones.empty(); }
+
+  /// For each point moved by `motion`: its smallest signed distance to a bone where that is less
+  /// than its `reach`, else a lower bound of it that is at least the reach (the distance to the
+  /// bones' boxes): enough to tell which points can enter a bone moving no farther than that.
+  std::vector<double> distances(const std::vector<Eigen::Vector3d>& points,
+    const Eigen::Isometry3d& motion,
+    const std::vector<double>& reach)
+  {
+    std::vector<double> d(points.size(), std::numeric_limits<double>::infinity());
+    for (auto& bone : bones)
+    {
+      if (!bone.distance)
+      {
+        bone.distance = std::make_unique<TriangleMeshDistance>(*bone.mesh);
+      }
+      vtkSMPTools::For(0, vtkIdType(points.size()),
+        [&](vtkIdType b, vtkIdType e)
+        {
+          for (vtkIdType i = b; i < e; ++i)
+          {
+            const std::size_t k = std::size_t(i);
+            const Eigen::Vector3d p = motion * points[k];
+            const double outside = bone.box.distanceOutside(p);
+            d[k] = std::min(d[k], outside >= reach[k] ? outside : bone.distance->signedDistance(p));
+          }
+        });
+    }
+    return d;
+  }
+
+  std::vector<BoneOverlap> overlaps(const TriangleMesh& unit, const Eigen::Isometry3d& motion)
+  {
+    std::vector<Eigen::Vector3d> points(unit.points.size());
+    Box3 box;
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+      points[i] = motion * unit.points[i];
+      box.extend(points[i]);
+    }
+    std::vector<BoneOverlap> out;
+    for (auto& bone : bones)
+    {
+      if (!bone.box.intersects(box))
+      {
+        continue;
+      }
+      if (!bone.distance)
+      {
+        bone.distance = std::make_unique<TriangleMeshDistance>(*bone.mesh); // when first needed
+      }
+      std::vector<double> d(points.size(), 1.0);
+      vtkSMPTools::For(0, vtkIdType(points.size()),
+        [&](vtkIdType b, vtkIdType e)
+        {
+          for (vtkIdType i = b; i < e; ++i)
+          {
+            const Eigen::Vector3d& p = points[std::size_t(i)];
+            if (bone.box.contains(p))
+            {
+              d[std::size_t(i)] = bone.distance->signedDistance(p);
+            }
+          }
+        });
+      BoneOverlap o;
+      o.bone = bone.name;
+      for (double v : d)
+      {
+        if (v < 0)
+        {
+          ++o.points;
+          o.depth = std::max(o.depth, -v);
+        }
+      }
+      if (o.points > 0)
+      {
+        out.push_back(o);
+      }
+    }
+    return out;
+  }
+
+private:
+  struct Bone
+  {
+    std::string name;
+    Box3 box;
+    const TriangleMesh* mesh;
+    std::unique_ptr<TriangleMeshDistance> distance;
+  };
+  std::vector<Bone> bones;
+};
+
 struct PostureSimulator::State
 {
   WomanModel model;
@@ -251,6 +366,7 @@ struct PostureSimulator::State
   std::chrono::steady_clock::time_point t0, tSetup, tMotion;
   PostureResult result;
   TriangleMesh uterus;
+  std::unique_ptr<BoneSet> bones; ///< the skeleton's distance fields, built when first asked
   std::unique_ptr<TriangleMeshDistance> uterusDistance;
   std::unique_ptr<MechanicalSystem> system;
   std::shared_ptr<LatticeBehaviour> lattice;
@@ -415,8 +531,113 @@ void PostureSimulator::State::setup()
   else
   {
     const int frames = std::max(2, int(std::lround(o.motionSeconds / 0.04)) + 1);
+    double angle = o.angleDegrees;
+    report.requestedAngleDegrees = angle;
+    if (o.keepClearOfSkeleton && !model.skeleton.empty() && angle != 0)
+    {
+      // The largest turn up to the angle asked that keeps the uterus out of every bone, to a
+      // quarter of a degree (bisection; the overlap grows with the angle). Only the points of the
+      // uterus that can reach a bone are turned: a turn by `angle` moves a point by at most its
+      // distance to the axis times the angle (radians).
+      reportProgress(progress, 0.0, "clearance of the skeleton");
+      bones = std::make_unique<BoneSet>(model.skeleton);
+      auto turn = [&](double a) { return rotationAboutAxisMotion(right, left, a, 2, 1.0).rootMotion(1.0); };
+      // Each round keeps only the points that can still enter a bone between the angle known
+      // clear and the one known to hit, so the rounds get cheaper.
+      // The uterus's vertices, one per cell of 1.5 mm (its mesh has 10^5 of them): every vertex
+      // lies within a cell's diagonal of one kept, so the kept ones must stay that far out.
+      const double cell = 1.5, margin = std::sqrt(3.0) * cell;
+      const Eigen::Vector3d axis = (left - right).normalized();
+      std::vector<Eigen::Vector3d> points;
+      {
+        std::unordered_set<long long> seen;
+        for (const auto& p : uterus.points)
+        {
+          const Eigen::Vector3d c = (p / cell).array().floor();
+          const long long key = (static_cast<long long>(c.x()) & 0x1FFFFF) |
+                                ((static_cast<long long>(c.y()) & 0x1FFFFF) << 21) |
+                                ((static_cast<long long>(c.z()) & 0x1FFFFF) << 42);
+          if (seen.insert(key).second)
+          {
+            points.push_back(p);
+          }
+        }
+      }
+      std::vector<double> radius(points.size()); // distance to the axis
+      for (std::size_t i = 0; i < points.size(); ++i)
+      {
+        const Eigen::Vector3d q = points[i] - right;
+        radius[i] = (q - q.dot(axis) * axis).norm();
+      }
+      auto reachOver = [&](double degrees)
+      {
+        std::vector<double> r(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i)
+        {
+          r[i] = radius[i] * std::abs(degrees) * M_PI / 180 + margin;
+        }
+        return r;
+      };
+      // dClear: each point's distance (or a lower bound of it) at the angle known clear.
+      std::vector<double> dClear;
+      auto keepWithin = [&](const std::vector<double>& reach)
+      {
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < points.size(); ++i)
+        {
+          if (dClear[i] < reach[i])
+          {
+            points[n] = points[i];
+            radius[n] = radius[i];
+            dClear[n] = dClear[i];
+            ++n;
+          }
+        }
+        points.resize(n);
+        radius.resize(n);
+        dClear.resize(n);
+      };
+      dClear = bones->distances(points, Eigen::Isometry3d::Identity(), reachOver(angle));
+      const bool clearAtRest = std::all_of(dClear.begin(), dClear.end(), [&](double v) { return v >= margin; });
+      keepWithin(reachOver(angle));
+      TriangleMesh candidates;
+      candidates.points = points;
+      const std::vector<BoneOverlap> full = bones->overlaps(candidates, turn(angle));
+      const std::vector<double> dFull = bones->distances(points, turn(angle), std::vector<double>(points.size(), margin));
+      const bool hitsAtFull = std::any_of(dFull.begin(), dFull.end(), [&](double v) { return v < margin; });
+      if (clearAtRest && hitsAtFull)
+      {
+        double clear = 0, hit = angle;
+        while (std::abs(hit - clear) > 0.25)
+        {
+          const double mid = 0.5 * (clear + hit);
+          const std::vector<double> d = bones->distances(points, turn(mid), reachOver(hit - mid));
+          if (std::all_of(d.begin(), d.end(), [&](double v) { return v >= margin; }))
+          {
+            clear = mid;
+            dClear = d;
+          }
+          else
+          {
+            hit = mid;
+          }
+          keepWithin(reachOver(hit - clear)); // what can still enter between clear and hit
+        }
+        std::string why = "would come within " + format(margin) + " mm of the skeleton";
+        if (!full.empty())
+        {
+          const auto deepest = std::max_element(full.begin(), full.end(),
+            [](const BoneOverlap& a, const BoneOverlap& b) { return a.depth < b.depth; });
+          why = "would reach " + format(deepest->depth) + " mm into the " + deepest->bone;
+        }
+        report.notes.push_back("turned " + format(clear) + " degrees instead of " + format(angle) +
+          ": at " + format(angle) + " the " + report.uterusTissue + " " + why +
+          " (a unit low in the pelvis turns with it; --through-bone turns it all the same)");
+        angle = clear;
+      }
+    }
     result.motion =
-      rotationAboutAxisMotion(right, left, o.angleDegrees, frames, o.motionSeconds / (frames - 1));
+      rotationAboutAxisMotion(right, left, angle, frames, o.motionSeconds / (frames - 1));
   }
   duration = result.motion.duration();
   result.ufuMotion = result.motion.rootMotion(duration);
@@ -834,8 +1055,28 @@ void PostureSimulator::State::finish()
     report.warnings.push_back(std::to_string(report.invertedCells) + " lattice cells inverted");
   }
   report.skinToUterusAfter = skinToUterus(transformed(uterus, result.ufuMotion), out.body);
+  if (!bones)
+  {
+    bones = std::make_unique<BoneSet>(model.skeleton);
+  }
+  report.boneOverlapBefore = bones->overlaps(uterus, Eigen::Isometry3d::Identity());
+  report.boneOverlapAfter = bones->overlaps(uterus, result.ufuMotion);
+  for (const auto& b : report.boneOverlapAfter)
+  {
+    report.warnings.push_back("the " + report.uterusTissue + " reaches " + format(b.depth) +
+      " mm into the " + b.bone + " (" + std::to_string(b.points) +
+      " points)");
+  }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   reportProgress(progress, 1.0, "done");
+}
+
+std::vector<BoneOverlap> unitInsideBones(const TriangleMesh& unit,
+  const Eigen::Isometry3d& motion,
+  const std::vector<NamedMesh>& skeleton)
+{
+  BoneSet bones(skeleton);
+  return bones.overlaps(unit, motion);
 }
 
 PostureResult simulatePosture(const WomanModel& model,

@@ -46,6 +46,10 @@ struct PostureOptions
 {
   Posture posture = Posture::Standing;
   double angleDegrees = 35; ///< fundus forward (the seeds' clinical value)
+  /// Turn by at most angleDegrees, as far as the uterus stays out of the skeleton: a unit low in
+  /// the pelvis (the first trimester) cannot turn 35 degrees without entering the pubic bones.
+  /// false: the angle as given (a warning when the uterus enters a bone).
+  bool keepClearOfSkeleton = true;
   /// A motion for the UFU instead of the rotation by angleDegrees (its root's motion relative to
   /// frame 0, in the model's LPS mm).
   std::optional<BvhMotion> motion;
@@ -84,6 +88,20 @@ struct DistanceStatistics
   std::size_t count = 0;
 };
 
+/// A bone the unit reaches into: how many of the unit's points lie inside it and how deep.
+struct BoneOverlap
+{
+  std::string bone;
+  std::size_t points = 0;
+  double depth = 0; ///< mm, the deepest point
+};
+
+/// The bones of `skeleton` that points of `unit` moved by `motion` lie inside (signed distance
+/// below zero), each with its count and depth; bones without any are left out.
+std::vector<BoneOverlap> unitInsideBones(const TriangleMesh& unit,
+  const Eigen::Isometry3d& motion,
+  const std::vector<NamedMesh>& skeleton);
+
 struct PostureReport
 {
   bool converged = false;
@@ -108,6 +126,10 @@ struct PostureReport
   std::size_t farPointsMoved = 0; ///< body points beyond fixedBeyond that moved (0)
   std::size_t invertedCells = 0;
   double ufuRotationDegrees = 0; ///< the angle of the UFU's final motion
+  double requestedAngleDegrees = 0; ///< the angle asked for (keepClearOfSkeleton may turn less)
+  /// The uterus (the outer tissue) inside a bone, at rest and in the end: the posture turns the
+  /// unit but not the skeleton, so a unit low in the pelvis may swing into it (a warning).
+  std::vector<BoneOverlap> boneOverlapBefore, boneOverlapAfter;
   std::vector<std::string> notes, warnings;
 };
 

@@ -130,7 +130,7 @@ VoxelLabels voxelizeTissues(const std::vector<VoxelTissue>& tissues,
       sub.size = { i1[0] - i0[0] + 1, i1[1] - i0[1] + 1, i1[2] - i0[2] + 1 };
       sub.origin = geometry.indexToWorld(Eigen::Vector3d(i0[0], i0[1], i0[2]));
       const std::size_t subNy = std::size_t(sub.size[1]);
-      std::atomic<std::size_t> inside{ 0 };
+      std::atomic<std::size_t> inside{ 0 }, fresh{ 0 };
       const std::uint8_t value = tissues[t].label;
       // Rays along x: each span is a run of consecutive bytes of the grid.
       forEachInsideSpan(mesh,
@@ -140,11 +140,20 @@ VoxelLabels voxelizeTissues(const std::vector<VoxelTissue>& tissues,
           const std::size_t j = std::size_t(i0[1]) + column % subNy;
           const std::size_t k = std::size_t(i0[2]) + column / subNy;
           std::uint8_t* row = labels.data.data() + nx * (j + ny * k) + std::size_t(i0[0]);
-          std::fill(row + k0, row + k1 + 1, value);
+          // A voxel holding this tissue's label already lies in one of its earlier meshes (each
+          // tissue has its own label and is painted at once).
+          std::size_t already = 0;
+          for (int x = k0; x <= k1; ++x)
+          {
+            already += row[x] == value;
+            row[x] = value;
+          }
           inside += std::size_t(k1 - k0 + 1);
+          fresh += std::size_t(k1 - k0 + 1) - already;
         },
         0);
       f[t].insideVoxels += inside;
+      f[t].unionVoxels += fresh;
     }
   }
   // What each tissue holds in the end.

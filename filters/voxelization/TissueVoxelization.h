@@ -40,7 +40,9 @@ struct VoxelTissueFigures
   std::string name;
   double meshVolume = 0;        ///< mm^3, signed volumes of its meshes summed
   double meshArea = 0;          ///< mm^2
-  std::size_t insideVoxels = 0; ///< voxel centres inside its meshes
+  std::size_t insideVoxels = 0; ///< voxel centres inside its meshes, counted once per mesh
+  /// voxel centres inside any of its meshes (less than insideVoxels where its meshes overlap)
+  std::size_t unionVoxels = 0;
   std::size_t voxels = 0;       ///< voxels it holds in the end (what higher priorities left)
   /// |insideVoxels x voxel volume - meshVolume| <= a tenth of a voxel layer over its surface.
   bool volumeAgrees = false;

@@ -65,6 +65,21 @@ const fs::path& standing12()
 }
 } // namespace
 
+TEST(Simulate, ThroughBoneTurnsTheFullAngleAndWarns)
+{
+  const fs::path out = scratch("through-bone");
+  const auto r = gravidaRun("simulate " + model12().string() + " --through-bone --no-render -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const auto report = readJson(out / "report.json");
+  EXPECT_NEAR(report["ufu_rotation_deg"].get<double>(), 35, 1e-6);
+  ASSERT_FALSE(report["uterus_inside_bone"]["end"].empty());
+  for (const auto& b : report["uterus_inside_bone"]["end"])
+  {
+    EXPECT_GT(b["depth_mm"].get<double>(), 1.0) << b.dump();
+  }
+  EXPECT_NE((r.out + r.err).find("into the"), std::string::npos) << r.out << r.err;
+}
+
 TEST(Simulate, StandsAFirstTrimesterModelUp)
 {
   const fs::path out = standing12();
@@ -92,7 +107,25 @@ TEST(Simulate, StandsAFirstTrimesterModelUp)
   EXPECT_GT(report["lattice"]["cells"].get<int>(), 1000);
   EXPECT_GT(report["cg_iterations"].get<long>(), 0);
   EXPECT_TRUE(report.contains("relative_residual"));
-  EXPECT_NEAR(report["ufu_rotation_deg"].get<double>(), 35, 1e-6);
+  // The 12-week unit lies low in the pelvis: turned the full 35 degrees its uterine wall would
+  // reach about 10 mm into the hip bones, so it turns as far as it stays clear of them.
+  const double turned = report["ufu_rotation_deg"].get<double>();
+  EXPECT_GT(turned, 10);
+  EXPECT_LT(turned, 35);
+  EXPECT_TRUE(report["uterus_inside_bone"]["end"].empty()) << report["uterus_inside_bone"].dump();
+  EXPECT_TRUE(report["warnings"].empty()) << report["warnings"].dump();
+  // Checked on the files written: no vertex of the uterine wall inside a bone.
+  const TriangleMesh wall = readMesh(out / "ufu" / "uterine_wall.vtp");
+  for (const auto& f : fs::directory_iterator(out / "skeleton"))
+  {
+    const TriangleMeshDistance bone(readMesh(f.path()));
+    std::size_t inside = 0;
+    for (const auto& p : wall.points)
+    {
+      inside += bone.signedDistance(p) < 0;
+    }
+    EXPECT_EQ(inside, 0u) << f.path();
+  }
   for (const char* when : { "before", "after" })
   {
     for (const char* stat : { "min", "p5", "median" })

@@ -97,6 +97,50 @@ TEST(StandingPosture, TheUnitTurnsAndPushesTheAbdominalWallOut)
   EXPECT_GE(rep.skinToUterusAfter.min, o.wallThickness - o.contactTolerance);
 }
 
+TEST(StandingPosture, AUnitTurnedIntoABoneIsFound)
+{
+  // A ball of radius 50 (the unit) turned 35 degrees about the femoral-head axis, a bone ball of
+  // radius 10 centred on the point of the turned unit farthest from where it was: after the turn
+  // the unit reaches 10 mm into that bone, at rest not at all; a bone far away is left out.
+  const Eigen::Vector3d c(0, -30, 880), pivot(0, 0, 800);
+  const TriangleMesh unit = gravida::testing::icosphere(50, 5);
+  TriangleMesh placed = unit;
+  for (auto& p : placed.points)
+  {
+    p += c;
+  }
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.translate(pivot).rotate(Eigen::AngleAxisd(35 * M_PI / 180, Eigen::Vector3d::UnitX())).translate(-pivot);
+  Eigen::Vector3d far = turn * placed.points[0];
+  for (const auto& p : placed.points)
+  {
+    if (((turn * p) - c).norm() > (far - c).norm())
+    {
+      far = turn * p;
+    }
+  }
+  ASSERT_GT((far - c).norm(), 60); // the bone lies clear of the unit at rest
+  std::vector<NamedMesh> skeleton(2);
+  skeleton[0].name = "far bone";
+  skeleton[0].mesh = gravida::testing::icosphere(10, 4);
+  for (auto& p : skeleton[0].mesh.points)
+  {
+    p += Eigen::Vector3d(0, 200, 600);
+  }
+  skeleton[1].name = "pubis";
+  skeleton[1].mesh = gravida::testing::icosphere(10, 5);
+  for (auto& p : skeleton[1].mesh.points)
+  {
+    p += far;
+  }
+  EXPECT_TRUE(unitInsideBones(placed, Eigen::Isometry3d::Identity(), skeleton).empty());
+  const std::vector<BoneOverlap> after = unitInsideBones(placed, turn, skeleton);
+  ASSERT_EQ(after.size(), 1u);
+  EXPECT_EQ(after[0].bone, "pubis");
+  EXPECT_NEAR(after[0].depth, 10, 0.05);
+  EXPECT_GT(after[0].points, 10u);
+}
+
 TEST(StandingPosture, SupineLeavesTheModelAsItWas)
 {
   const WomanModel model = sphereInTrunk();

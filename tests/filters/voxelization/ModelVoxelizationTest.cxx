@@ -313,5 +313,6 @@ TEST(ModelVoxelization, MarchingCubesSurfacesOfARealAtlasGiveItBackVoxelForVoxel
   for (const auto& f : figures)
   {
     EXPECT_EQ(f.insideVoxels, f.voxels) << f.name;
+    EXPECT_EQ(f.unionVoxels, f.voxels) << f.name;
   }
 }

@@ -124,6 +124,31 @@ TEST(TissueVoxelization, OverlapsGoToTheHigherPriorityAndTiesToTheSmaller)
   }
 }
 
+TEST(TissueVoxelization, ATissueOfOverlappingMeshesHoldsTheirUnion)
+{
+  // Two bones of one tissue overlapping by a lens, and a higher-priority ball taking part of one:
+  // the tissue holds the union less the ball; the overlap of its own meshes is the lens, and what
+  // the higher priority took is the ball's part in the union, both in closed form.
+  const double R = 30, r = 20, d = 35, h = 1;
+  const double vA = 4.0 / 3 * M_PI * R * R * R, vB = 4.0 / 3 * M_PI * r * r * r, vL = lens(R, r, d);
+  const double rc = 8, vC = 4.0 / 3 * M_PI * rc * rc * rc; // inside A only, at -15 on x
+  std::vector<VoxelTissue> t;
+  t.push_back(tissue(22, "maternal bone", 30, sphereAt({ 0, 0, 0 }, R)));
+  t.back().meshes.push_back(sphereAt({ d, 0, 0 }, r));
+  t.push_back(tissue(2, "uterine wall", 40, sphereAt({ -15, 0, 0 }, rc)));
+  const ImageGeometry g = voxelGridFor({ &t[0].meshes[0], &t[0].meshes[1] }, h, h);
+  std::vector<VoxelTissueFigures> f;
+  const VoxelLabels v = voxelizeTissues(t, g, &f);
+  ASSERT_EQ(f.size(), 2u);
+  const double layer = 0.1 * 4 * M_PI * (R * R + r * r + rc * rc) * h;
+  const VoxelTissueFigures& bone = f[0].label == 22 ? f[0] : f[1];
+  EXPECT_NEAR(double(bone.insideVoxels), vA + vB, layer);
+  EXPECT_NEAR(double(bone.unionVoxels), vA + vB - vL, layer);
+  EXPECT_NEAR(double(bone.insideVoxels - bone.unionVoxels), vL, 0.1 * 4 * M_PI * (R * R + r * r) * h);
+  EXPECT_NEAR(double(bone.unionVoxels - bone.voxels), vC, 0.1 * 4 * M_PI * rc * rc * h);
+  EXPECT_EQ(bone.voxels, countOf(v, 22));
+}
+
 TEST(TissueVoxelization, AWallThinnerThanAVoxelDoesNotLeak)
 {
   // A closed box shell 0.3 mm thick (outer surface and reversed inner one), on a 1 mm grid whose
