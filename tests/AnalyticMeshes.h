@@ -107,6 +107,17 @@ inline TriangleMesh icosphere(double radius, int level)
   return m;
 }
 
+/// An icosphere of radius r centred at c.
+inline TriangleMesh sphereAt(const Eigen::Vector3d& c, double r, int level = 5)
+{
+  TriangleMesh m = icosphere(r, level);
+  for (auto& p : m.points)
+  {
+    p += c;
+  }
+  return m;
+}
+
 /// Latitude-longitude sphere with a single vertex at each pole (slivers there):
 /// 2 * segments * (rings - 1) triangles.
 inline TriangleMesh uvSphere(double radius, int rings, int segments)

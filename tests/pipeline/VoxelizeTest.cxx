@@ -5,6 +5,7 @@
 // frequency, the published dielectric values (IFAC, Gabriel's model) within 0.5 %; bad input
 // refused with exit 1, a message naming the file or the problem, and nothing written.
 #include "AnalyticMeshes.h"
+#include "SphericalWomanModel.h"
 #include "CliRun.h"
 #include "GprMaxIO.h"
 #include "ImageIO.h"
@@ -32,28 +33,9 @@ fs::path scratch(const std::string& name)
   return gravida::testing::scratchPath("voxelize", name);
 }
 
-TriangleMesh sphereAt(const Eigen::Vector3d& c, double r, int level = 5)
-{
-  TriangleMesh m = gravida::testing::icosphere(r, level);
-  for (auto& p : m.points)
-  {
-    p += c;
-  }
-  return m;
-}
+using gravida::testing::sphereAt;
 
-WomanModel sphericalModel()
-{
-  WomanModel m;
-  m.body = sphereAt({ 0, 0, 0 }, 100);
-  m.ufu.push_back({ "uterine wall", sphereAt({ 0, -40, 0 }, 45) });
-  m.ufu.push_back({ "amniotic fluid", sphereAt({ 0, -40, 0 }, 38) });
-  m.ufu.push_back({ "fetal body", sphereAt({ 5, -40, 3 }, 15) });
-  m.skeleton.push_back({ "L3", gravida::testing::box({ -12, 50, -12 }, { 12, 75, 12 }) });
-  m.fatOuter = sphereAt({ 0, 0, 0 }, 100);
-  m.fatInner = sphereAt({ 0, 0, 0 }, 92);
-  return m;
-}
+using gravida::testing::sphericalModel;
 
 const fs::path& modelFolder()
 {

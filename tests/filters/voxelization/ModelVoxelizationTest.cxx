@@ -6,6 +6,7 @@
 // that touch) voxelised on the atlas's own grid give the atlas back voxel for voxel: every voxel
 // centre of a label is on the inside of that label's surface and of no other.
 #include "AnalyticMeshes.h"
+#include "SphericalWomanModel.h"
 #include "CollisionModel.h"
 #include "ImageIO.h"
 #include "ModelVoxelization.h"
@@ -23,15 +24,7 @@ using namespace gravida;
 
 namespace
 {
-TriangleMesh sphereAt(const Eigen::Vector3d& c, double r, int level = 5)
-{
-  TriangleMesh m = gravida::testing::icosphere(r, level);
-  for (auto& p : m.points)
-  {
-    p += c;
-  }
-  return m;
-}
+using gravida::testing::sphereAt;
 
 const TissuePropertyTable& table()
 {
@@ -54,20 +47,7 @@ double area(const TriangleMesh& m)
   return computeMeshProperties(m).area;
 }
 
-// A body (R 100) with a unit (uterine wall R 45, amniotic fluid R 38, fetal body R 15) in front,
-// a vertebra behind and a fat layer 8 mm thick under the skin (outer: the skin itself).
-WomanModel sphericalModel()
-{
-  WomanModel m;
-  m.body = sphereAt({ 0, 0, 0 }, 100);
-  m.ufu.push_back({ "uterine wall", sphereAt({ 0, -40, 0 }, 45) });
-  m.ufu.push_back({ "amniotic fluid", sphereAt({ 0, -40, 0 }, 38) });
-  m.ufu.push_back({ "fetal body", sphereAt({ 5, -40, 3 }, 15) });
-  m.skeleton.push_back({ "L3", gravida::testing::box({ -12, 50, -12 }, { 12, 75, 12 }) });
-  m.fatOuter = sphereAt({ 0, 0, 0 }, 100);
-  m.fatInner = sphereAt({ 0, 0, 0 }, 92);
-  return m;
-}
+using gravida::testing::sphericalModel;
 
 // The cube [lo, lo + n * cell]^3 in n^3 cells, each split into the six Kuhn tetrahedra (they
 // conform across cells), without the cells `skip` says.

@@ -12,15 +12,7 @@ using namespace gravida;
 
 namespace
 {
-TriangleMesh sphereAt(const Eigen::Vector3d& c, double r, int level = 5)
-{
-  TriangleMesh m = gravida::testing::icosphere(r, level);
-  for (auto& p : m.points)
-  {
-    p += c;
-  }
-  return m;
-}
+using gravida::testing::sphereAt;
 
 VoxelTissue tissue(std::uint8_t label, const char* name, int priority, TriangleMesh mesh)
 {
