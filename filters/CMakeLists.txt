@@ -22,6 +22,7 @@ add_library(gravida_filters
   reconstruction/BoundarySampling.cxx
   reconstruction/MlsSurface.cxx
   reconstruction/PointCloudIndex.cxx
+  reconstruction/SliceSubsampling.cxx
   reconstruction/TissueReconstruction.cxx
   reconstruction/BoundaryDistance.cxx
   reconstruction/vtkGravidaTissueReconstruction.cxx

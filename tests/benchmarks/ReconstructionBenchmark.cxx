@@ -9,6 +9,11 @@
 //   k-nearest PCA pass over every sample) against Slicer's whole chain, timed in the same run,
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --ga 32 --all --method mls
+//   or, on a real atlas (a 1 mm label map) cut to 1 x 1 x 4 mm by keeping every fourth slice:
+//   build/tests/benchmarks/gravida_reconstruction_benchmark --atlas FILE.nii.gz [--labels 3,7,12]
+//     [--step 4]: MLS and Slicer's chain on the thick map, each label scored against two
+//     references on the 1 mm map (Slicer's chain, and the raw discrete flying-edges surface) and
+//     their average; the volume against the thick map's voxels; the wall-time ratio MLS / Slicer.
 // For each tissue and method: symmetric mean and 95th-percentile surface distance to the exact
 // surface, Hausdorff distance, mean normal deviation (degrees), volume error (%), components and
 // wall time, with the ratios to Slicer's chain measured in the same run.
@@ -19,11 +24,15 @@
 #include "MlsSurface.h"
 #include "PhantomImaging.h"
 #include "PointCloudIndex.h"
+#include "SliceSubsampling.h"
 #include "TissueReconstruction.h"
 #include "UteroFetalPhantom.h"
 #include "VtkMeshConversion.h"
 
+#include <vtkDiscreteFlyingEdges3D.h>
+#include <vtkImageData.h>
 #include <vtkImplicitPolyDataDistance.h>
+#include <vtkSMPTools.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataNormals.h>
 
@@ -36,7 +45,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <random>
 #include <string>
 
@@ -219,6 +230,217 @@ void addNoise(LabelMap& m, const std::vector<LabelValue>& tissues, unsigned seed
     }
   }
 }
+
+// The raw discrete flying-edges surface of one label (no smoothing): the staircase through the
+// midpoints of the voxel edges, in world millimetres. A reference with the opposite bias to
+// Slicer's smoothed chain (which shrinks convex parts).
+TriangleMesh discreteFlyingEdges(const LabelMap& labels, LabelValue label)
+{
+  const auto& n = labels.geometry.size;
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(n[0] + 2, n[1] + 2, n[2] + 2);
+  image->SetOrigin(-1, -1, -1);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* v = static_cast<unsigned char*>(image->GetScalarPointer());
+  std::fill(v, v + static_cast<std::size_t>(n[0] + 2) * (n[1] + 2) * (n[2] + 2), 0);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        v[(i + 1) + static_cast<std::size_t>(n[0] + 2) * ((j + 1) + static_cast<std::size_t>(n[1] + 2) * (k + 1))] =
+          labels.at(i, j, k) == label ? 1 : 0;
+  vtkNew<vtkDiscreteFlyingEdges3D> fe;
+  fe->SetInputData(image);
+  fe->SetValue(0, 1);
+  fe->ComputeNormalsOff();
+  fe->ComputeGradientsOff();
+  fe->ComputeScalarsOff();
+  fe->Update();
+  TriangleMesh m = toTriangleMesh(fe->GetOutput());
+  for (auto& p : m.points)
+    p = labels.geometry.indexToWorld(p);
+  if (computeMeshProperties(m).signedVolume < 0)
+    flipOrientation(m);
+  return m;
+}
+
+// Symmetric mean and 95th percentile of the distances between two meshes (every vertex of each
+// to the other surface).
+std::pair<double, double> symmetricDistance(const TriangleMesh& a, vtkPolyData* aPd, const TriangleMesh& b, vtkPolyData* bPd)
+{
+  std::vector<double> all = distances(a, bPd), ba = distances(b, aPd);
+  all.insert(all.end(), ba.begin(), ba.end());
+  if (all.empty())
+    return { NAN, NAN };
+  double sum = 0;
+  for (double x : all)
+    sum += x;
+  std::sort(all.begin(), all.end());
+  return { sum / all.size(), all[static_cast<std::size_t>(0.95 * (all.size() - 1))] };
+}
+
+// Label names of an FSL-style "value<TAB>name" file beside the atlas (FILE.txt or FILE minus
+// .nii.gz plus .nii.txt), when there is one.
+std::map<int, std::string> atlasNames(const std::string& atlas)
+{
+  std::map<int, std::string> names;
+  std::string base = atlas;
+  if (base.size() > 3 && base.substr(base.size() - 3) == ".gz")
+    base = base.substr(0, base.size() - 3);
+  for (const std::string& path : { base + ".txt", atlas + ".txt" })
+  {
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line))
+    {
+      std::istringstream ls(line);
+      int v;
+      std::string name;
+      if (ls >> v >> name)
+        names[v] = name.substr(0, 28);
+    }
+    if (!names.empty())
+      break;
+  }
+  return names;
+}
+
+double median(std::vector<double> x)
+{
+  if (x.empty())
+    return NAN;
+  std::sort(x.begin(), x.end());
+  const std::size_t n = x.size();
+  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+// --atlas: the real-anatomy benchmark of docs/reconstruction.md.
+int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, const ReconstructionOptions& chosenOptions)
+{
+  const LabelMap fine = readLabelMap(path);
+  const LabelMap thick = keepEveryNthSlice(fine, step);
+  const auto names = atlasNames(path);
+  if (chosen.empty())
+    for (const auto& [v, count] : labelHistogram(fine))
+      if (v != 0 && count > 0)
+        chosen.push_back(v);
+  std::printf("# atlas %s: %d x %d x %d of %.2f x %.2f x %.2f mm, cut to %d slices of %.2f mm "
+              "(every %d-th), %zu labels\n",
+    path.c_str(), fine.geometry.size[0], fine.geometry.size[1], fine.geometry.size[2], fine.geometry.spacing[0],
+    fine.geometry.spacing[1], fine.geometry.spacing[2], thick.geometry.size[2], thick.geometry.spacing[2], step,
+    chosen.size());
+  auto timed = [](const LabelMap& m, const std::vector<LabelValue>& which, ReconstructionOptions o, ReconstructionMethod method, double& seconds)
+  {
+    o.method = method;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto s = reconstructTissues(m, which, o);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::map<LabelValue, TissueSurface> byLabel;
+    for (auto& x : s)
+      byLabel[x.label] = std::move(x);
+    return byLabel;
+  };
+  double tMls = 0, tSlicer = 0, tRef = 0;
+  auto mls = timed(thick, chosen, chosenOptions, ReconstructionMethod::MLS, tMls);
+  auto slicer = timed(thick, chosen, chosenOptions, ReconstructionMethod::Slicer, tSlicer);
+  auto reference = timed(fine, chosen, chosenOptions, ReconstructionMethod::Slicer, tRef);
+  std::printf("# wall time on the 1 x 1 x %g mm map: mls %.2f s, slicer %.2f s, ratio %.2f\n", thick.geometry.spacing[2], tMls,
+    tSlicer, tMls / tSlicer);
+  // Per label: [method][reference] mean and p95; the thick map's voxel volume.
+  struct Row
+  {
+    LabelValue label = 0;
+    double mean[2][2] = { { NAN, NAN }, { NAN, NAN } }, p95[2][2] = { { NAN, NAN }, { NAN, NAN } };
+    double volErr[2] = { NAN, NAN };
+    std::size_t components = 0;
+    std::size_t voxels = 0;
+    std::vector<std::string> warnings;
+  };
+  std::vector<Row> rows(chosen.size());
+  const auto histogram = labelHistogram(thick);
+  vtkSMPTools::For(0, static_cast<vtkIdType>(chosen.size()),
+    [&](vtkIdType r0, vtkIdType r1)
+    {
+      for (vtkIdType r = r0; r < r1; ++r)
+      {
+        Row& row = rows[r];
+        row.label = chosen[r];
+        for (const auto& [v, c] : histogram)
+          if (v == row.label)
+            row.voxels = c;
+        const double labelVolume = row.voxels * thick.geometry.voxelVolume();
+        // Read-only look-ups: the maps are shared by the threads.
+        static const TissueSurface none;
+        auto of = [](const std::map<LabelValue, TissueSurface>& m, LabelValue v) -> const TissueSurface&
+        {
+          const auto it = m.find(v);
+          return it == m.end() ? none : it->second;
+        };
+        const TriangleMesh refs[2] = { of(reference, row.label).mesh, discreteFlyingEdges(fine, row.label) };
+        vtkSmartPointer<vtkPolyData> refPd[2] = { toPolyData(refs[0]), toPolyData(refs[1]) };
+        const TriangleMesh* meshes[2] = { &of(mls, row.label).mesh, &of(slicer, row.label).mesh };
+        row.warnings = of(mls, row.label).warnings;
+        for (int m = 0; m < 2; ++m)
+        {
+          if (meshes[m]->empty() || refs[0].empty())
+            continue;
+          auto pd = toPolyData(*meshes[m]);
+          for (int f = 0; f < 2; ++f)
+            std::tie(row.mean[m][f], row.p95[m][f]) = symmetricDistance(*meshes[m], pd, refs[f], refPd[f]);
+          const MeshProperties p = computeMeshProperties(*meshes[m]);
+          row.volErr[m] = labelVolume > 0 ? 100.0 * (p.signedVolume - labelVolume) / labelVolume : NAN;
+          if (m == 0)
+            row.components = p.components;
+        }
+      }
+    });
+  std::printf("# mean and p95 (mm) against the 1 mm map: S = Slicer's chain at 1 mm, F = raw discrete "
+              "flying edges at 1 mm, avg = their average; ratio = mls / slicer; vol %% against the "
+              "thick map's voxels\n");
+  std::printf("%-5s %-28s %7s | %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s | %6s %6s %6s\n", "label", "name", "voxels",
+    "mS", "mF", "mavg", "slavg", "ratio", "p95S", "p95F", "p95avg", "slavg", "ratio", "vol%", "sl%", "comp");
+  std::vector<double> meanRatio[3], p95Ratio[3];
+  int volumeOk = 0, scored = 0;
+  for (const Row& row : rows)
+  {
+    auto avg = [](const double x[2]) { return 0.5 * (x[0] + x[1]); };
+    const double mA = avg(row.mean[0]), sA = avg(row.mean[1]), pA = avg(row.p95[0]), psA = avg(row.p95[1]);
+    const auto name = names.count(row.label) ? names.at(row.label) : std::string("-");
+    std::printf("%-5d %-28s %7zu | %6.3f %6.3f %6.3f %6.3f %6.2f | %6.3f %6.3f %6.3f %6.3f %6.2f | %6.2f %6.2f %4zu\n",
+      row.label, name.c_str(), row.voxels, row.mean[0][0], row.mean[0][1], mA, sA, mA / sA, row.p95[0][0],
+      row.p95[0][1], pA, psA, pA / psA, row.volErr[0], row.volErr[1], row.components);
+    if (std::isnan(mA) || std::isnan(sA))
+    {
+      for (const auto& w : row.warnings)
+        std::printf("#   label %d: %s\n", row.label, w.c_str());
+      continue;
+    }
+    ++scored;
+    for (int f = 0; f < 2; ++f)
+    {
+      meanRatio[f].push_back(row.mean[0][f] / row.mean[1][f]);
+      p95Ratio[f].push_back(row.p95[0][f] / row.p95[1][f]);
+    }
+    meanRatio[2].push_back(mA / sA);
+    p95Ratio[2].push_back(pA / psA);
+    volumeOk += std::abs(row.volErr[0]) <= 2.0;
+  }
+  const char* refName[3] = { "Slicer 1 mm", "flying edges 1 mm", "average" };
+  for (int f = 0; f < 3; ++f)
+  {
+    auto atMost = [](const std::vector<double>& x, double bound)
+    { return std::count_if(x.begin(), x.end(), [bound](double v) { return v <= bound; }); };
+    std::printf("# against %-17s: mean ratio <= 1 for %ld of %d labels, median %.2f, worst %.2f; p95 ratio <= 1 "
+                "for %ld of %d, median %.2f, worst %.2f\n",
+      refName[f], atMost(meanRatio[f], 1.0), scored, median(meanRatio[f]),
+      meanRatio[f].empty() ? NAN : *std::max_element(meanRatio[f].begin(), meanRatio[f].end()),
+      atMost(p95Ratio[f], 1.0), scored, median(p95Ratio[f]),
+      p95Ratio[f].empty() ? NAN : *std::max_element(p95Ratio[f].begin(), p95Ratio[f].end()));
+  }
+  std::printf("# mls volume within 2 %% of the thick map's for %d of %d labels; wall time mls / slicer %.2f "
+              "(%.2f s / %.2f s)\n",
+    volumeOk, scored, tMls / tSlicer, tMls, tSlicer);
+  return 0;
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -228,6 +450,9 @@ int main(int argc, char** argv)
   int only = 0;
   bool all = false;
   const char* writeLabels = nullptr;
+  std::string atlas;
+  std::vector<LabelValue> atlasLabels;
+  int step = 4;
   bool floor = false;
   // The options --fit, --adaptive-support, --k and --support set, as `gravida reconstruct`.
   ReconstructionOptions chosenOptions;
@@ -258,7 +483,25 @@ int main(int argc, char** argv)
       floor = true;
     else if (!std::strcmp(argv[i], "--write-labels") && i + 1 < argc)
       writeLabels = argv[++i];
+    else if (!std::strcmp(argv[i], "--atlas") && i + 1 < argc)
+      atlas = argv[++i];
+    else if (!std::strcmp(argv[i], "--step") && i + 1 < argc)
+      step = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--labels") && i + 1 < argc)
+    {
+      std::stringstream list(argv[++i]);
+      std::string item;
+      while (std::getline(list, item, ','))
+        atlasLabels.push_back(static_cast<LabelValue>(std::stoi(item)));
+    }
+    else
+    {
+      std::fprintf(stderr, "unknown or incomplete option %s\n", argv[i]);
+      return 2;
+    }
   }
+  if (!atlas.empty())
+    return runAtlas(atlas, atlasLabels, step, chosenOptions);
   if (methods.empty())
     methods = { ReconstructionMethod::MLS,
       ReconstructionMethod::Poisson,

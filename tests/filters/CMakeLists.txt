@@ -3,7 +3,7 @@ gravida_add_gtest(gravida_filters_tests
     ImplicitSurfaceMesherTest.cxx PartitionMesherTest.cxx MeshVoxelizationTest.cxx PointCloudIndexTest.cxx reconstruction/ReconstructionTest.cxx
     MeshPlaneCutTest.cxx PlaneResamplingTest.cxx VertexClusteringTest.cxx
     reconstruction/PoissonSurfaceTest.cxx reconstruction/vtkGravidaTissueReconstructionTest.cxx
-    reconstruction/BoundaryDistanceTest.cxx
+    reconstruction/BoundaryDistanceTest.cxx reconstruction/SliceSubsamplingTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_filters_tests MODULES ${VTK_LIBRARIES})
 
