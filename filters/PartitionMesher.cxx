@@ -209,6 +209,51 @@ public:
     report.evaluatedNodes = banded.size() * perBlock;
   }
 
+  // The small pieces of the node labelling, given to the region around them (with their
+  // margins: how deep a node lies in its new region is not known, and any positive margin puts
+  // the surfaces on the right side of it).
+  void removePieces(PartitionMeshReport& report)
+  {
+    if (Options.minPieceNodes < 2)
+    {
+      return;
+    }
+    std::vector<std::uint16_t> labels(static_cast<std::size_t>(N[0]) * N[1] * N[2]);
+    for (int k = 0; k < N[2]; ++k)
+      for (int j = 0; j < N[1]; ++j)
+        for (int i = 0; i < N[0]; ++i)
+        {
+          labels[nodeIndex(i, j, k)] = node(i, j, k).region;
+        }
+    const auto [pieces, nodes] = removeSmallPieces({ N[0], N[1], N[2] }, labels, Options.minPieceNodes);
+    report.removedPieces = pieces;
+    report.removedNodes = nodes;
+    if (!pieces)
+    {
+      return;
+    }
+    const std::size_t perBlock = static_cast<std::size_t>(B) * B * B;
+    for (int k = 0; k < N[2]; ++k)
+      for (int j = 0; j < N[1]; ++j)
+        for (int i = 0; i < N[0]; ++i)
+        {
+          const std::uint16_t r = labels[nodeIndex(i, j, k)];
+          if (r == node(i, j, k).region)
+          {
+            continue;
+          }
+          // A skipped block takes its centre's value at every node: give it nodes of its own.
+          const std::size_t b = blockIndex(i / B, j / B, k / B);
+          if (Slot[b] < 0)
+          {
+            Slot[b] = static_cast<std::int32_t>(Nodes.size() / perBlock);
+            Nodes.insert(Nodes.end(), perBlock, Centre[b]);
+          }
+          Nodes[Slot[b] * perBlock + (i % B) + B * ((j % B) + static_cast<std::size_t>(B) * (k % B))]
+            .region = r;
+        }
+  }
+
   int rank(std::uint16_t region) const
   {
     return region < Options.joinRank.size() ? Options.joinRank[region] : -1;
@@ -613,6 +658,123 @@ private:
 };
 } // namespace
 
+std::pair<std::size_t, std::size_t> removeSmallPieces(
+  const std::array<int, 3>& size, std::vector<std::uint16_t>& labels, std::size_t minNodes)
+{
+  const std::int64_t nx = size[0], ny = size[1], nz = size[2];
+  const std::size_t total = static_cast<std::size_t>(nx * ny * nz);
+  if (labels.size() != total)
+  {
+    throw std::invalid_argument("removeSmallPieces: the labels do not match the grid's size");
+  }
+  std::size_t pieces = 0, relabelled = 0;
+  if (minNodes < 2 || total == 0)
+  {
+    return { pieces, relabelled };
+  }
+  std::vector<std::uint8_t> visited(total, 0);
+  std::vector<std::uint64_t> queue, members;
+  std::vector<std::pair<std::uint16_t, std::size_t>> around; // label, adjacencies
+  auto eachNeighbour = [&](std::uint64_t v, auto&& f)
+  {
+    const std::int64_t i = static_cast<std::int64_t>(v % nx);
+    const std::int64_t j = static_cast<std::int64_t>((v / nx) % ny);
+    const std::int64_t k = static_cast<std::int64_t>(v / (nx * ny));
+    for (std::int64_t dk = -1; dk <= 1; ++dk)
+    {
+      if (k + dk < 0 || k + dk >= nz)
+        continue;
+      for (std::int64_t dj = -1; dj <= 1; ++dj)
+      {
+        if (j + dj < 0 || j + dj >= ny)
+          continue;
+        for (std::int64_t di = -1; di <= 1; ++di)
+        {
+          if ((di | dj | dk) == 0 || i + di < 0 || i + di >= nx)
+            continue;
+          f(static_cast<std::uint64_t>((i + di) + nx * ((j + dj) + ny * (k + dk))));
+        }
+      }
+    }
+  };
+  for (std::uint64_t start = 0; start < total; ++start)
+  {
+    if (visited[start])
+    {
+      continue;
+    }
+    const std::uint16_t label = labels[start];
+    // Breadth first over the piece; its nodes are kept only while it may still be small.
+    queue.assign(1, start);
+    visited[start] = 1;
+    members.clear();
+    std::size_t count = 0, head = 0;
+    while (head < queue.size())
+    {
+      const std::uint64_t v = queue[head++];
+      ++count;
+      if (count < minNodes)
+      {
+        members.push_back(v);
+      }
+      eachNeighbour(v,
+        [&](std::uint64_t w)
+        {
+          if (!visited[w] && labels[w] == label)
+          {
+            visited[w] = 1;
+            queue.push_back(w);
+          }
+        });
+      if (head > 4096 && 2 * head > queue.size())
+      {
+        queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(head));
+        head = 0;
+      }
+    }
+    if (count >= minNodes)
+    {
+      continue;
+    }
+    around.clear();
+    for (std::uint64_t v : members)
+    {
+      eachNeighbour(v,
+        [&](std::uint64_t w)
+        {
+          const std::uint16_t l = labels[w];
+          if (l == label)
+            return;
+          auto it = std::find_if(
+            around.begin(), around.end(), [l](const auto& a) { return a.first == l; });
+          if (it == around.end())
+            around.push_back({ l, 1 });
+          else
+            ++it->second;
+        });
+    }
+    if (around.empty())
+    {
+      continue;
+    }
+    auto best = around.begin();
+    for (auto it = around.begin(); it != around.end(); ++it)
+    {
+      if (it->second > best->second || (it->second == best->second && it->first < best->first))
+      {
+        best = it;
+      }
+    }
+    for (std::uint64_t v : members)
+    {
+      labels[v] = best->first;
+    }
+    ++pieces;
+    relabelled += members.size();
+  }
+  return { pieces, relabelled };
+}
+
 std::vector<TriangleMesh> meshPartition(const Box3& box,
   const std::vector<std::uint16_t>& regions,
   const PartitionMeshOptions& options,
@@ -635,6 +797,7 @@ std::vector<TriangleMesh> meshPartition(const Box3& box,
   reportProgress(progress, 0.0, "evaluating the partition");
   Grid grid(box, options);
   grid.evaluate(r);
+  grid.removePieces(r);
   r.secondsEvaluating = since(t0);
   t0 = Clock::now();
   reportProgress(progress, 0.7, "contouring");

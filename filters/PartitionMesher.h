@@ -22,7 +22,9 @@
 #include "Progress.h"
 #include "TriangleMesh.h"
 
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <functional>
 #include <vector>
 
@@ -61,13 +63,28 @@ struct PartitionMeshOptions
   std::vector<int> joinRank;
   /// Margins are clamped to this (mm) before interpolation; 0: 10 x spacing.
   double clamp = 0;
+  /// Connected pieces of the node labelling (26-connected nodes of one region, the background
+  /// included) with fewer nodes than this are given to the region around them before
+  /// contouring (removeSmallPieces); 0: none. Removes bubbles and splinters of the partition
+  /// where three or more regions meet, without the void that dropping their meshes leaves.
+  std::size_t minPieceNodes = 0;
 };
 
 struct PartitionMeshReport
 {
   std::size_t blocks = 0, evaluatedBlocks = 0, evaluatedNodes = 0;
+  std::size_t removedPieces = 0, removedNodes = 0; ///< by minPieceNodes
   double secondsEvaluating = 0, secondsContouring = 0;
 };
+
+/// Relabels the small pieces of a labelling of grid nodes (`labels[i + nx * (j + ny * k)]`):
+/// each set of 26-connected nodes of one label with fewer than `minNodes` nodes takes the label
+/// most of its outside neighbours (the 26-neighbours of its nodes not in it, counted once per
+/// adjacency) have, the lowest such label on a tie. Pieces are visited in the order of their
+/// first node, each seeing the labels given before it. A piece with no outside neighbour (the
+/// whole grid) stays. Returns the number of pieces and of nodes relabelled.
+std::pair<std::size_t, std::size_t> removeSmallPieces(
+  const std::array<int, 3>& size, std::vector<std::uint16_t>& labels, std::size_t minNodes);
 
 /// Meshes each region of `regions` (a mesh per entry, empty when the region has no node) over
 /// the grid of `options.spacing` that covers `box`: the box must hold every region to mesh with

@@ -1043,6 +1043,11 @@ std::vector<TriangleMesh> mlsMeshes(const TissuePartition& partition,
   PartitionMeshOptions mo;
   mo.spacing = o.resolution;
   mo.blockSize = 4;
+  if (o.removePartitionPieces)
+  {
+    mo.minPieceNodes = static_cast<std::size_t>(std::ceil(
+      o.speckVoxels * labels.geometry.voxelVolume() / std::pow(o.resolution, 3) - 1e-9));
+  }
   const double reach = surfaceReach(labels, o);
   const FieldOfView& view = partition.fieldOfView();
   // Most blocks of the box are far from every sample: a coarse grid of the samples says so

@@ -68,6 +68,11 @@ struct ReconstructionOptions
   /// coarsest voxel spacing. Keeps thin slabs from thickening; splits some thin limbs and gaps
   /// (figures in docs/reconstruction.md).
   bool adaptiveSupport = false;
+  /// mls only: pieces of the partition's node labelling smaller than a speck (26-connected grid
+  /// nodes of one tissue, or of the background, holding less than speckVoxels voxels' volume)
+  /// are given to the tissue around them before contouring, so that no bubble or splinter where
+  /// tissues meet becomes a mesh piece, nor the hole a dropped piece would leave.
+  bool removePartitionPieces = true;
 };
 
 /// Fills the automatic (zero) options from the label map's spacing; throws std::invalid_argument

@@ -271,3 +271,114 @@ TEST(PartitionMesher, VoronoiCellsNeverOverlap)
     EXPECT_NEAR(total, ball, 0.03 * ball) << "spacing " << spacing;
   }
 }
+
+// removeSmallPieces on labellings whose pieces are known by construction.
+namespace
+{
+struct Labelling
+{
+  std::array<int, 3> size;
+  std::vector<std::uint16_t> labels;
+  explicit Labelling(int n, std::uint16_t fill = 0)
+    : size{ { n, n, n } }
+    , labels(static_cast<std::size_t>(n) * n * n, fill)
+  {
+  }
+  std::uint16_t& at(int i, int j, int k) { return labels[i + size[0] * (j + size[1] * k)]; }
+  std::size_t count(std::uint16_t l) const { return std::count(labels.begin(), labels.end(), l); }
+};
+} // namespace
+
+TEST(PartitionMesher, SmallPiecesTakeTheLabelAroundThem)
+{
+  Labelling g(20);
+  for (int k = 0; k < 2; ++k) // a 2 x 2 x 2 cube: 8 nodes
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i)
+        g.at(3 + i, 3 + j, 3 + k) = 1;
+  for (int k = 0; k < 4; ++k) // a 4 x 4 x 4 cube: 64 nodes
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i)
+        g.at(10 + i, 10 + j, 3 + k) = 2;
+  for (int s = 0; s < 12; ++s) // 12 nodes along a body diagonal: one piece of 26-neighbours
+    g.at(3 + s, 3 + s, 5 + s) = 3;
+  const auto [pieces, nodes] = removeSmallPieces(g.size, g.labels, 10);
+  EXPECT_EQ(pieces, 1u);
+  EXPECT_EQ(nodes, 8u);
+  EXPECT_EQ(g.count(1), 0u);
+  EXPECT_EQ(g.count(2), 64u);
+  EXPECT_EQ(g.count(3), 12u);
+  EXPECT_EQ(g.count(0), 8000u - 64u - 12u);
+  // Nothing left below 10 nodes: a second pass changes nothing.
+  EXPECT_EQ(removeSmallPieces(g.size, g.labels, 10).first, 0u);
+  EXPECT_THROW(removeSmallPieces({ { 3, 3, 3 } }, g.labels, 10), std::invalid_argument);
+}
+
+TEST(PartitionMesher, APieceWhereRegionsMeetGoesToItsMainNeighbour)
+{
+  // Region 0 for x < 5, region 2 for x >= 5; a splinter of three nodes of region 5 along x from
+  // x = 5: its first node touches the 9 nodes of region 0 at x = 4, and the three touch
+  // 3 x 26 - 4 (adjacencies within the splinter) - 9 = 65 nodes of region 2.
+  Labelling g(10);
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 5; i < 10; ++i)
+        g.at(i, j, k) = 2;
+  for (int i = 5; i < 8; ++i)
+    g.at(i, 5, 5) = 5;
+  // A void of two nodes (the background, 7) inside region 2 belongs to region 2 too.
+  g.at(7, 2, 2) = g.at(7, 2, 3) = 7;
+  const auto [pieces, nodes] = removeSmallPieces(g.size, g.labels, 4);
+  EXPECT_EQ(pieces, 2u);
+  EXPECT_EQ(nodes, 5u);
+  EXPECT_EQ(g.count(2), 500u);
+  EXPECT_EQ(g.count(0), 500u);
+}
+
+// The mesher with a spurious bubble of a fourth region (a ball of radius 0.6 mm about a node of
+// the 0.5 mm grid: that node and its six neighbours) inside region 1: without the clean-up it has a mesh and region 1 a
+// cavity; with it, the bubble is region 1's, which is one closed piece of the half ball's volume.
+TEST(PartitionMesher, SmallPiecesAreRemovedBeforeContouring)
+{
+  const Eigen::Vector3d bubble(-4.0, 1.0, -2.0);
+  auto withBubble = [bubble](const Eigen::Vector3d& p)
+  {
+    const double d = (p - bubble).norm() - 0.6;
+    if (d < 0)
+    {
+      return PartitionNode{ 4, static_cast<float>(-d) };
+    }
+    PartitionNode n = truth(p);
+    if (n.region == 1)
+    {
+      n.margin = std::min(n.margin, static_cast<float>(d));
+    }
+    return n;
+  };
+  PartitionMeshOptions o = options(0.5);
+  o.evaluatePoint = withBubble;
+  o.evaluateBlock = [withBubble](const std::vector<Eigen::Vector3d>& points, std::vector<PartitionNode>& nodes)
+  {
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+      nodes[i] = withBubble(points[i]);
+    }
+  };
+  o.blockMayHoldSurface = [withBubble](const Eigen::Vector3d& c, double halfDiagonal)
+  { return withBubble(c).margin <= halfDiagonal; };
+  const auto before = meshPartition(Bounds, { 1, 2, 3, 4 }, o);
+  EXPECT_FALSE(before[3].empty());
+  EXPECT_EQ(computeMeshProperties(before[0]).components, 2u); // the half ball and its cavity
+  o.minPieceNodes = 8;
+  PartitionMeshReport report;
+  const auto after = meshPartition(Bounds, { 1, 2, 3, 4 }, o, &report);
+  EXPECT_TRUE(after[3].empty());
+  EXPECT_EQ(report.removedPieces, 1u);
+  EXPECT_EQ(report.removedNodes, 7u);
+  const MeshProperties p = computeMeshProperties(after[0]);
+  EXPECT_TRUE(p.closed);
+  EXPECT_EQ(p.components, 1u);
+  // The same as without the bubble, node for node.
+  const auto clean = meshPartition(Bounds, { 1 }, options(0.5));
+  EXPECT_NEAR(p.signedVolume, computeMeshProperties(clean[0]).signedVolume, 1e-9);
+}
