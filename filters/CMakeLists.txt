@@ -24,6 +24,13 @@ add_library(gravida_filters
   reconstruction/PointCloudIndex.cxx
   reconstruction/SliceSubsampling.cxx
   reconstruction/TissueReconstruction.cxx
+  reconstruction/ReconstructionOptions.cxx
+  reconstruction/TissueSampling.cxx
+  reconstruction/FarFromPoints.cxx
+  reconstruction/TissueMeshing.cxx
+  reconstruction/StrayPieces.cxx
+  reconstruction/ReconstructionReport.cxx
+  reconstruction/VoxelSurfaces.cxx
   reconstruction/BoundaryDistance.cxx
   reconstruction/vtkGravidaTissueReconstruction.cxx
   registration/LandmarkRegistration.cxx
