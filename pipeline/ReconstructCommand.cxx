@@ -1,9 +1,9 @@
 #include "ReconstructCommand.h"
 
 #include "AtomicFile.h"
-#include "JsonReport.h"
 #include "IOError.h"
 #include "ImageIO.h"
+#include "JsonReport.h"
 #include "LabelTableIO.h"
 #include "MeshIO.h"
 #include "PhantomCommand.h"
@@ -19,6 +19,8 @@
 #include <iomanip>
 #include <ostream>
 #include <stdexcept>
+
+#include <unistd.h>
 
 namespace gravida
 {
@@ -73,58 +75,106 @@ void runReconstructJob(const ReconstructJob& job,
   }
   requireOutputFolder(job.outputFolder);
   const ReconstructionOptions resolved = resolvedOptions(job.options, labels.geometry);
+  std::size_t labelCount = 0;
+  for (const auto& [v, count] : labelHistogram(labels))
+  {
+    labelCount += v != 0 && count > 0 ? 1 : 0;
+  }
+  if (labelCount == 0)
+  {
+    throw std::invalid_argument(
+      job.labels.string() +
+      " holds no label but the background (0): there is nothing to reconstruct");
+  }
+  std::vector<std::string> warnings;
+  if (labelCount > 255)
+  {
+    warnings.push_back(
+      "the map holds " + std::to_string(labelCount) +
+      " labels, more than the 255 a one-byte voxel model (gravida voxelize) holds; every label "
+      "is reconstructed");
+  }
   const auto surfaces = reconstructTissues(labels, which, resolved, progress);
 
-  std::filesystem::create_directories(job.outputFolder);
-  nlohmann::json tissues = nlohmann::json::array();
-  for (const auto& s : surfaces)
+  // Everything is written into a temporary folder beside the output and moved in at the end,
+  // so that a failure leaves no partial output.
+  const std::filesystem::path target = job.outputFolder;
+  const std::filesystem::path staging =
+    (target.has_parent_path() ? target.parent_path() : ".") /
+    ("." + target.filename().string() + ".partial-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(staging);
+  std::filesystem::create_directories(staging);
+  double seconds = 0;
+  try
   {
-    const std::string name = table.nameOf(s.label);
-    nlohmann::json t = { { "label", s.label },
-      { "name", name },
-      { "method", s.method },
-      { "method_reason", s.methodReason },
-      { "samples", s.samples },
-      { "outliers_removed", s.outliers },
-      { "specks_removed", s.specks },
-      { "triangles", s.mesh.triangles.size() },
-      { "closed", s.closed },
-      { "components", s.components },
-      { "mesh_volume_mm3", s.meshVolume },
-      { "label_volume_mm3", s.labelVolume },
-      { "seconds",
-        { { "sampling", s.secondsSampling },
-          { "normals", s.secondsNormals },
-          { "filtering", s.secondsFiltering },
-          { "meshing", s.secondsMeshing } } },
-      { "warnings", s.warnings } };
-    if (s.method == "mls" || s.method == "poisson")
+    nlohmann::json tissues = nlohmann::json::array();
+    for (const auto& s : surfaces)
     {
-      t["largest_hole_mm"] = s.largestHole;
+      const std::string name = table.nameOf(s.label);
+      nlohmann::json t = { { "label", s.label },
+        { "name", name },
+        { "method", s.method },
+        { "method_reason", s.methodReason },
+        { "samples", s.samples },
+        { "outliers_removed", s.outliers },
+        { "specks_removed", s.specks },
+        { "triangles", s.mesh.triangles.size() },
+        { "closed", s.closed },
+        { "components", s.components },
+        { "mesh_volume_mm3", s.meshVolume },
+        { "label_volume_mm3", s.labelVolume },
+        { "seconds",
+          { { "sampling", s.secondsSampling },
+            { "normals", s.secondsNormals },
+            { "filtering", s.secondsFiltering },
+            { "meshing", s.secondsMeshing } } },
+        { "warnings", s.warnings } };
+      if (s.method == "mls" || s.method == "poisson")
+      {
+        t["largest_hole_mm"] = s.largestHole;
+      }
+      if (!table.find(s.label))
+      {
+        t["warnings"].push_back(
+          "label " + std::to_string(s.label) + " is not in the label table: named '" + name + "'");
+      }
+      if (!s.mesh.empty())
+      {
+        auto pd = toPolyData(s.mesh);
+        const std::string file = fileStemForTissue(name) + "." + job.format;
+        writePolyData(staging / file, pd);
+        t["file"] = file;
+      }
+      tissues.push_back(t);
     }
-    if (!s.mesh.empty())
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json doc = { { "input", job.labels.string() },
+      { "method", toString(resolved.method) },
+      { "resolution_mm", resolved.resolution },
+      { "fit", toString(resolved.fit) },
+      { "support_mm", resolved.support },
+      { "adaptive_support", resolved.adaptiveSupport },
+      { "neighbours", resolved.neighbours },
+      { "outlier_threshold_mm", resolved.outlierThreshold },
+      { "speck_voxels", resolved.speckVoxels },
+      { "hole_threshold_mm", resolved.holeThreshold },
+      { "seconds_total", seconds },
+      { "warnings", warnings },
+      { "tissues", tissues } };
+    writeJsonReport(staging / "report.json", doc);
+    std::filesystem::create_directories(target);
+    for (const auto& entry : std::filesystem::directory_iterator(staging))
     {
-      auto pd = toPolyData(s.mesh);
-      const std::string file = fileStemForTissue(name) + "." + job.format;
-      writePolyData(job.outputFolder / file, pd);
-      t["file"] = file;
+      std::filesystem::rename(entry.path(), target / entry.path().filename());
     }
-    tissues.push_back(t);
+    std::filesystem::remove(staging);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json doc = { { "input", job.labels.string() },
-    { "method", toString(resolved.method) },
-    { "resolution_mm", resolved.resolution },
-    { "fit", toString(resolved.fit) },
-    { "support_mm", resolved.support },
-    { "adaptive_support", resolved.adaptiveSupport },
-    { "neighbours", resolved.neighbours },
-    { "outlier_threshold_mm", resolved.outlierThreshold },
-    { "speck_voxels", resolved.speckVoxels },
-    { "hole_threshold_mm", resolved.holeThreshold },
-    { "seconds_total", seconds },
-    { "tissues", tissues } };
-  writeJsonReport(job.outputFolder / "report.json", doc);
+  catch (...)
+  {
+    std::error_code ec;
+    std::filesystem::remove_all(staging, ec);
+    throw;
+  }
   log << "reconstruct: " << toString(resolved.method) << ", grid " << resolved.resolution << " mm";
   if (resolved.method == ReconstructionMethod::MLS ||
       resolved.method == ReconstructionMethod::Poisson)
@@ -152,6 +202,14 @@ void runReconstructJob(const ReconstructJob& job,
     {
       log << "       warning: " << w << "\n";
     }
+    if (!table.find(s.label))
+    {
+      log << "       warning: label " << s.label << " is not in the label table\n";
+    }
+  }
+  for (const auto& w : warnings)
+  {
+    log << "  warning: " << w << "\n";
   }
   log << "  wrote " << job.outputFolder.string() << " in " << seconds << " s\n";
 }

@@ -14,6 +14,8 @@
 #include "VoxelSurfaces.h"
 
 #include <algorithm>
+#include <array>
+#include <climits>
 #include <chrono>
 #include <iomanip>
 #include <map>
@@ -36,6 +38,80 @@ std::string millimetres(double x)
   std::ostringstream s;
   s << std::fixed << std::setprecision(1) << x << " mm";
   return s.str();
+}
+// Where a label map says less than the surface needs, the report says so: a label on the image
+// border is cut by the field of view (its surface there is the border's plane, not anatomy), and
+// a label one voxel thick along an axis has no voxel on either side of it across that axis (its
+// surface there lies within half a voxel of the samples, a guess of the support's).
+void warnOfHardShapes(const LabelMap& labels, std::vector<TissueSurface>& out)
+{
+  struct Extent
+  {
+    std::array<int, 3> lo{ { INT_MAX, INT_MAX, INT_MAX } }, hi{ { -1, -1, -1 } };
+    std::size_t onBorder = 0;
+  };
+  std::map<LabelValue, Extent> extents;
+  for (const auto& s : out)
+  {
+    if (s.labelVolume > 0)
+    {
+      extents[s.label] = Extent{};
+    }
+  }
+  if (extents.empty())
+  {
+    return;
+  }
+  const auto& n = labels.geometry.size;
+  std::vector<Extent*> of(65536, nullptr);
+  for (auto& [v, e] : extents)
+  {
+    of[v] = &e;
+  }
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+      {
+        Extent* e = of[labels.at(i, j, k)];
+        if (!e)
+        {
+          continue;
+        }
+        const int idx[3] = { i, j, k };
+        bool border = false;
+        for (int d = 0; d < 3; ++d)
+        {
+          e->lo[d] = std::min(e->lo[d], idx[d]);
+          e->hi[d] = std::max(e->hi[d], idx[d]);
+          border = border || idx[d] == 0 || idx[d] == n[d] - 1;
+        }
+        e->onBorder += border ? 1 : 0;
+      }
+  const char* axis[3] = { "i", "j", "k" };
+  for (auto& s : out)
+  {
+    const auto it = extents.find(s.label);
+    if (it == extents.end())
+    {
+      continue;
+    }
+    const Extent& e = it->second;
+    const std::string name = "label " + std::to_string(s.label);
+    if (e.onBorder)
+    {
+      s.warnings.push_back(name + " touches the image border (" + std::to_string(e.onBorder) +
+        " voxels on it): its surface there is capped by the border's plane, which is not anatomy");
+    }
+    for (int d = 0; d < 3; ++d)
+    {
+      if (e.lo[d] == e.hi[d] && n[d] > 1)
+      {
+        s.warnings.push_back(name + " is one voxel thick along the " + axis[d] + " axis (slice " +
+          std::to_string(e.lo[d]) + ", " + millimetres(labels.geometry.spacing[d]) +
+          "): its surface across it is placed by the smoothing, within half a voxel of the faces");
+      }
+    }
+  }
 }
 } // namespace
 
@@ -87,6 +163,7 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input,
     s.secondsSampling = since(t0);
     out.push_back(s);
   }
+  warnOfHardShapes(labels, out);
   auto surfaceOf = [&out](LabelValue v) -> TissueSurface&
   {
     return *std::find_if(

@@ -195,6 +195,62 @@ TEST(Cli, ReconstructWritesClosedMeshesAndAReport)
   EXPECT_NE(unknown.err.find("no label is named 'nosuchtissue'"), std::string::npos) << unknown.err;
 }
 
+// Label maps a user may bring that say less than a surface needs: a clear error or a reported
+// warning, never a crash, and no partial output folder.
+TEST(Cli, ReconstructReportsHardLabelMaps)
+{
+  ImageGeometry g;
+  g.spacing = Eigen::Vector3d(1, 1, 4);
+  g.size = { 20 * 8 + 2, 15 * 8 + 2, 7 };
+  // Empty: an error naming the file, nothing written.
+  const fs::path emptyMap = scratch("empty-labels.nrrd");
+  writeLabelMap(emptyMap, LabelMap(g, 0));
+  const fs::path never = scratch("recon-empty");
+  fs::remove_all(never);
+  const CliRun empty = gravidaRun("reconstruct " + emptyMap.string() + " -o " + never.string());
+  EXPECT_EQ(empty.code, 1);
+  EXPECT_NE(empty.err.find("holds no label but the background"), std::string::npos) << empty.err;
+  EXPECT_FALSE(fs::exists(never));
+  // 300 labels (blocks of 6 x 6 x 3 voxels), the first one on the image border, none of them
+  // above 20 in the default table: every one reconstructed, with the warnings in the report.
+  LabelMap many(g, 0);
+  for (int b = 0; b < 300; ++b)
+    for (int k = 2; k < 5; ++k)
+      for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 6; ++i)
+          many.at((b ? 2 : 0) + 8 * (b % 20) + i, 2 + 8 * (b / 20) + j, k) = static_cast<LabelValue>(b + 1);
+  const fs::path manyMap = scratch("many-labels.nrrd");
+  writeLabelMap(manyMap, many);
+  const fs::path out = scratch("recon-many");
+  fs::remove_all(out);
+  const CliRun r = gravidaRun("reconstruct " + manyMap.string() + " --method slicer -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(std::ifstream(out / "report.json"));
+  ASSERT_EQ(report["tissues"].size(), 300u);
+  ASSERT_EQ(report["warnings"].size(), 1u);
+  EXPECT_NE(report["warnings"][0].get<std::string>().find("more than the 255"), std::string::npos);
+  auto warned = [](const nlohmann::json& t, const std::string& what)
+  {
+    for (const auto& w : t["warnings"])
+      if (w.get<std::string>().find(what) != std::string::npos)
+        return true;
+    return false;
+  };
+  const auto& first = report["tissues"][0];
+  EXPECT_EQ(first["label"], 1);
+  EXPECT_TRUE(warned(first, "touches the image border"));
+  const auto& last = report["tissues"][299];
+  EXPECT_EQ(last["label"], 300);
+  EXPECT_TRUE(warned(last, "is not in the label table"));
+  EXPECT_FALSE(warned(last, "touches the image border"));
+  EXPECT_TRUE(fs::exists(out / last["file"].get<std::string>()));
+  // No staging folder is left beside the output.
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+  {
+    EXPECT_EQ(e.path().filename().string().find(".recon-many.partial"), std::string::npos);
+  }
+}
+
 TEST(Cli, SnapshotWritesAPictureAtTrueAspect)
 {
   // SnapshotCommand: a coronal slice of 1 x 1 x 4 mm voxels is as tall in pixels as in mm.

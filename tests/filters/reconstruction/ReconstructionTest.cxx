@@ -558,3 +558,64 @@ TEST(TissueReconstruction, DefaultsFollowTheSpacing)
   negative.resolution = -1;
   EXPECT_THROW(resolvedOptions(negative, us), std::invalid_argument);
 }
+
+// Label maps that say less than a surface needs get warnings, not a crash: a label on the image
+// border, a label one slice thick, and more labels than one byte holds.
+TEST(TissueReconstruction, HardShapesAreReportedAndStillMeshed)
+{
+  const LabelMap m = anisotropicMap({ 40, 40, 12 },
+    [](const Eigen::Vector3d& p) -> LabelValue
+    {
+      if (p.x() < -8 && std::abs(p.y()) < 6 && std::abs(p.z()) < 10)
+        return 1; // runs out of the image at x = -20
+      if (p.x() > 4 && p.x() < 14 && std::abs(p.y()) < 5 && std::abs(p.z()) < 1.9)
+        return 2; // one 4 mm slice
+      return 0;
+    });
+  const auto s = reconstructTissues(m, {}, ReconstructionOptions{});
+  auto has = [](const TissueSurface& t, const std::string& what)
+  {
+    return std::any_of(t.warnings.begin(), t.warnings.end(),
+      [&what](const std::string& w) { return w.find(what) != std::string::npos; });
+  };
+  const TissueSurface& border = surfaceOf(s, 1);
+  EXPECT_TRUE(has(border, "touches the image border"));
+  EXPECT_FALSE(has(border, "one voxel thick"));
+  EXPECT_TRUE(border.closed);
+  const TissueSurface& plate = surfaceOf(s, 2);
+  EXPECT_TRUE(has(plate, "one voxel thick along the k axis"));
+  EXPECT_FALSE(has(plate, "touches the image border"));
+  // Closed. Its volume is not asserted: the MLS mesh holds 620 mm^3 against the 400 mm^3 of the
+  // plate's voxels (+55 %; the thin labels of the JHU atlas at 1 x 1 x 4 mm show the same,
+  // docs/reconstruction.md), a known shortcoming, not a figure to keep.
+  EXPECT_TRUE(plate.closed);
+  EXPECT_GT(plate.meshVolume, 0.0);
+}
+
+TEST(TissueReconstruction, MoreLabelsThanOneByteHoldsAreReconstructed)
+{
+  // 300 blocks of 6 x 6 x 3 voxels (1 x 1 x 4 mm), labels 1..300, 2 voxels of background apart.
+  ImageGeometry g;
+  g.spacing = Eigen::Vector3d(1, 1, 4);
+  g.size = { 20 * 8 + 2, 15 * 8 + 2, 7 };
+  LabelMap m(g, 0);
+  for (int b = 0; b < 300; ++b)
+    for (int k = 2; k < 5; ++k)
+      for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 6; ++i)
+          m.at(2 + 8 * (b % 20) + i, 2 + 8 * (b / 20) + j, k) = static_cast<LabelValue>(b + 1);
+  ReconstructionOptions o;
+  o.method = ReconstructionMethod::Slicer; // the count is the point here, not the method
+  auto s = reconstructTissues(m, {}, o);
+  ASSERT_EQ(s.size(), 300u);
+  o.method = ReconstructionMethod::MLS;
+  s = reconstructTissues(m, {}, o);
+  ASSERT_EQ(s.size(), 300u);
+  for (const auto& t : s)
+  {
+    ASSERT_FALSE(t.mesh.empty()) << t.label << ": " << (t.warnings.empty() ? "" : t.warnings[0]);
+    EXPECT_TRUE(t.closed) << t.label;
+    EXPECT_EQ(t.components, 1u) << t.label;
+  }
+  EXPECT_EQ(s.back().label, 300);
+}
