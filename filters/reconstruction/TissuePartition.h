@@ -47,7 +47,8 @@ public:
     double h,
     double reach,
     bool sphereFit,
-    double minSupport)
+    double minSupport,
+    bool bounded = false)
     : Labels(labels)
     , Tissues(tissues)
     , H(h)
@@ -67,6 +68,12 @@ public:
     Index = std::make_unique<PointCloudIndex>(All);
     AllFar = std::make_unique<FarFromPoints>(All, H);
     ToIndex = labels.geometry.indexToWorldMatrix().inverse();
+    Bounded = bounded;
+    RegionOf.assign(65536, static_cast<std::uint16_t>(tissues.size()));
+    for (std::size_t t = 0; t < tissues.size(); ++t)
+    {
+      RegionOf[tissues[t].label] = static_cast<std::uint16_t>(t);
+    }
     // With a minimum support (the adaptive option), each sample's own support for the
     // meshing: where the tissue is thinner than the support across (the nearest of its samples
     // facing the other way, the other wall of a lateral ventricle 5 mm away), a fit over the
@@ -396,6 +403,24 @@ private:
     // the difference to its best competitor, so two tissues that meet get exactly opposite
     // values and their surfaces coincide instead of crossing. With no tissue near, every f is
     // taken as h (outside all by the label map).
+    // With the label map's bound, q may belong only to a tissue that holds one of the 8 voxel
+    // centres around it (the background always may): a surface that keeps within half a voxel
+    // of the staircase never leaves the cells where its label meets another, so the fits may
+    // move it within those cells (between the slices too) but not grow a fin or a frill beyond
+    // them, nor carry a thin tissue across cells of the background. Forcing the label of a cell
+    // of one label on it as well gave the same atlas figures and rougher phantom surfaces
+    // (docs/reconstruction.md).
+    std::uint16_t cell[8];
+    int cellRegions = 0;
+    if (Bounded)
+    {
+      regionsAround(q, cell, cellRegions);
+    }
+    auto allowed = [&](std::size_t s)
+    {
+      return !Bounded || std::find(cell, cell + cellRegions, static_cast<std::uint16_t>(s)) !=
+                           cell + cellRegions;
+    };
     std::size_t best = T;
     double lowest = H, second = 1e300;
     bool any = false;
@@ -403,7 +428,7 @@ private:
     {
       // Present: a sample within the support (the nearest one always has a weight), or q in
       // the tissue's voxels.
-      if (nearestD2[s] < 1e300 || here == Tissues[s].label)
+      if ((nearestD2[s] < 1e300 || here == Tissues[s].label) && allowed(s))
       {
         const double fs = f(s);
         if (!any || fs < lowest)
@@ -439,6 +464,33 @@ private:
     return node;
   }
 
+  // The distinct regions (tissue index, or the number of tissues for the background and for
+  // labels not reconstructed) of the 8 voxel centres around q; outside the image, background.
+  void regionsAround(const Eigen::Vector3d& q, std::uint16_t* out, int& count) const
+  {
+    const Eigen::Vector3d ijk = ToIndex * (q - Labels.geometry.origin);
+    int lo[3], hi[3];
+    for (int d = 0; d < 3; ++d)
+    {
+      lo[d] = static_cast<int>(std::floor(ijk[d]));
+      hi[d] = lo[d] + 1;
+    }
+    count = 0;
+    const auto& n = Labels.geometry.size;
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i)
+        {
+          const bool inside = i >= 0 && j >= 0 && k >= 0 && i < n[0] && j < n[1] && k < n[2];
+          const std::uint16_t r =
+            inside ? RegionOf[Labels.at(i, j, k)] : static_cast<std::uint16_t>(Tissues.size());
+          if (std::find(out, out + count, r) == out + count)
+          {
+            out[count++] = r;
+          }
+        }
+  }
+
 public:
   const FieldOfView& fieldOfView() const { return View; }
   /// The samples of every tissue, and their kD-tree.
@@ -459,6 +511,8 @@ private:
   std::unique_ptr<PointCloudIndex> Index;
   std::unique_ptr<FarFromPoints> AllFar;
   Eigen::Matrix3d ToIndex;
+  bool Bounded = false;
+  std::vector<std::uint16_t> RegionOf; ///< per label value: tissue index, or the background
 };
 
 } // namespace gravida

@@ -201,7 +201,8 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input,
                                  o.support,
                                  surfaceReach(labels, o),
                                  o.fit == MlsFit::Sphere,
-                                 o.adaptiveSupport ? labels.geometry.spacing.maxCoeff() : 0.0)
+                                 o.adaptiveSupport ? labels.geometry.spacing.maxCoeff() : 0.0,
+            o.boundByLabelMap)
                              : nullptr;
     // MLS: every tissue's mesh from one evaluation of the partition. Its time is shared out
     // in proportion to the tissues' samples.

@@ -73,6 +73,10 @@ struct ReconstructionOptions
   /// are given to the tissue around them before contouring, so that no bubble or splinter where
   /// tissues meet becomes a mesh piece, nor the hole a dropped piece would leave.
   bool removePartitionPieces = true;
+  /// mls only: a point may belong only to a tissue (or the background) that holds one of the 8
+  /// voxel centres around it, so that the surfaces keep to the cells where their label meets
+  /// another (no fins or frills beyond them).
+  bool boundByLabelMap = true;
 };
 
 /// Fills the automatic (zero) options from the label map's spacing; throws std::invalid_argument

@@ -4,7 +4,8 @@
 //     [--method mls --method poisson ...]   (default: mls, poisson, slicer, mc)
 //   or --write-labels FILE.nrrd to write the label map measured (with --noisy, the noisy one) and stop,
 //   --fit sphere|plane, --adaptive-support, --k N and --support MM measure with those options (as
-//   `gravida reconstruct`), --keep-partition-pieces without the partition's clean-up;
+//   `gravida reconstruct`), --keep-partition-pieces without the partition's clean-up, --unbounded
+//   without the label map's bound on the partition;
 //   or --floor for the least work the method asks on the whole phantom (one kD-tree and one
 //   k-nearest PCA pass over every sample) against Slicer's whole chain, timed in the same run,
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
@@ -479,6 +480,8 @@ int main(int argc, char** argv)
       chosenOptions.neighbours = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--support") && i + 1 < argc)
       chosenOptions.support = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--unbounded"))
+      chosenOptions.boundByLabelMap = false;
     else if (!std::strcmp(argv[i], "--keep-partition-pieces"))
       chosenOptions.removePartitionPieces = false;
     else if (!std::strcmp(argv[i], "--floor"))

@@ -585,11 +585,11 @@ TEST(TissueReconstruction, HardShapesAreReportedAndStillMeshed)
   const TissueSurface& plate = surfaceOf(s, 2);
   EXPECT_TRUE(has(plate, "one voxel thick along the k axis"));
   EXPECT_FALSE(has(plate, "touches the image border"));
-  // Closed. Its volume is not asserted: the MLS mesh holds 620 mm^3 against the 400 mm^3 of the
-  // plate's voxels (+55 %; the thin labels of the JHU atlas at 1 x 1 x 4 mm show the same,
-  // docs/reconstruction.md), a known shortcoming, not a figure to keep.
+  // Closed, and within 10 % of the plate's 400 mm^3 of voxels (379 mm^3; the shape they were
+  // cut from, |z| < 1.9 mm, holds 380). Without the label map's bound on the partition the fits
+  // carried the plate's rim outwards: 620 mm^3, +55 %.
   EXPECT_TRUE(plate.closed);
-  EXPECT_GT(plate.meshVolume, 0.0);
+  EXPECT_NEAR(plate.meshVolume, plate.labelVolume, 0.1 * plate.labelVolume);
 }
 
 TEST(TissueReconstruction, MoreLabelsThanOneByteHoldsAreReconstructed)
