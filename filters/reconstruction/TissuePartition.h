@@ -232,6 +232,12 @@ public:
         {
           continue;
         }
+        if (Bounded && noTissueAround(qs[p]))
+        {
+          // The bound leaves only the background here: nodeFrom's answer without the samples.
+          values[p] = { static_cast<std::uint16_t>(Tissues.size()), static_cast<float>(H + H) };
+          continue;
+        }
         const double qx = qs[p][0], qy = qs[p][1], qz = qs[p][2];
         for (std::size_t k = 0; k < n; ++k)
         {
@@ -338,6 +344,24 @@ private:
         nearestIndex[o] = k;
       }
     }
+    // With the label map's bound, q may belong only to a tissue that holds one of the 8 voxel
+    // centres around it (the background always may): a surface that keeps within half a voxel
+    // of the staircase never leaves the cells where its label meets another, so the fits may
+    // move it within those cells (between the slices too) but not grow a fin or a frill beyond
+    // them, nor carry a thin tissue across cells of the background. Forcing the label of a cell
+    // of one label on it as well gave the same atlas figures and rougher phantom surfaces
+    // (docs/reconstruction.md).
+    std::uint16_t cell[8];
+    int cellRegions = 0;
+    if (Bounded)
+    {
+      regionsAround(q, cell, cellRegions);
+    }
+    auto allowed = [&](std::size_t s)
+    {
+      return !Bounded || std::find(cell, cell + cellRegions, static_cast<std::uint16_t>(s)) !=
+                           cell + cellRegions;
+    };
     // Per tissue, only the sheet nearest to q (see MlsSurface::plane). Positions relative to q.
     // A tissue whose nearest sample is beyond the reach gets no fit here (f below): its samples
     // are skipped, and only its presence within the support counts (about half the band's nodes
@@ -346,7 +370,7 @@ private:
     {
       const Candidate& c = near[within[j].candidate];
       const int o = c.owner;
-      if (nearestD2[o] > Reach2)
+      if (nearestD2[o] > Reach2 || !allowed(o)) // a tissue the bound rules out needs no fit
       {
         continue;
       }
@@ -403,24 +427,6 @@ private:
     // the difference to its best competitor, so two tissues that meet get exactly opposite
     // values and their surfaces coincide instead of crossing. With no tissue near, every f is
     // taken as h (outside all by the label map).
-    // With the label map's bound, q may belong only to a tissue that holds one of the 8 voxel
-    // centres around it (the background always may): a surface that keeps within half a voxel
-    // of the staircase never leaves the cells where its label meets another, so the fits may
-    // move it within those cells (between the slices too) but not grow a fin or a frill beyond
-    // them, nor carry a thin tissue across cells of the background. Forcing the label of a cell
-    // of one label on it as well gave the same atlas figures and rougher phantom surfaces
-    // (docs/reconstruction.md).
-    std::uint16_t cell[8];
-    int cellRegions = 0;
-    if (Bounded)
-    {
-      regionsAround(q, cell, cellRegions);
-    }
-    auto allowed = [&](std::size_t s)
-    {
-      return !Bounded || std::find(cell, cell + cellRegions, static_cast<std::uint16_t>(s)) !=
-                           cell + cellRegions;
-    };
     std::size_t best = T;
     double lowest = H, second = 1e300;
     bool any = false;
@@ -489,6 +495,14 @@ private:
             out[count++] = r;
           }
         }
+  }
+
+  bool noTissueAround(const Eigen::Vector3d& q) const
+  {
+    std::uint16_t cell[8];
+    int count = 0;
+    regionsAround(q, cell, count);
+    return count == 1 && cell[0] == Tissues.size();
   }
 
 public:
