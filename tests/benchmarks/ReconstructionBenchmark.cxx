@@ -12,9 +12,10 @@
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --ga 32 --all --method mls
 //   or, on a real atlas (a 1 mm label map) cut to 1 x 1 x 4 mm by keeping every fourth slice:
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --atlas FILE.nii.gz [--labels 3,7,12]
-//     [--step 4]: MLS and Slicer's chain on the thick map, each label scored against two
+//     [--step 4] [--nesting]: MLS and Slicer's chain on the thick map, each label scored against two
 //     references on the 1 mm map (Slicer's chain, and the raw discrete flying-edges surface) and
-//     their average; the volume against the thick map's voxels; the wall-time ratio MLS / Slicer.
+//     their average; the volume against the thick map's voxels; the wall-time ratio MLS / Slicer;
+//     with --nesting, the vertices of each MLS mesh inside another's.
 // For each tissue and method: symmetric mean and 95th-percentile surface distance to the exact
 // surface, Hausdorff distance, mean normal deviation (degrees), volume error (%), components and
 // wall time, with the ratios to Slicer's chain measured in the same run.
@@ -26,6 +27,7 @@
 #include "PhantomImaging.h"
 #include "PointCloudIndex.h"
 #include "SliceSubsampling.h"
+#include "TriangleMeshDistance.h"
 #include "TissueReconstruction.h"
 #include "UteroFetalPhantom.h"
 #include "VtkMeshConversion.h"
@@ -315,7 +317,67 @@ double median(std::vector<double> x)
 }
 
 // --atlas: the real-anatomy benchmark of docs/reconstruction.md.
-int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, const ReconstructionOptions& chosenOptions)
+// --nesting: the partition's promise on the whole atlas: no vertex of one label's MLS mesh
+// inside another label's mesh (signed distance below -1e-6 mm), counted for every ordered pair.
+void checkNesting(const char* method, const std::map<LabelValue, TissueSurface>& meshes)
+{
+  std::vector<const TissueSurface*> list;
+  for (const auto& [v, s] : meshes)
+    if (!s.mesh.empty())
+      list.push_back(&s);
+  std::vector<std::size_t> inside(list.size() * list.size(), 0);
+  std::vector<double> deepest(list.size() * list.size(), 0.0);
+  std::vector<MeshProperties> props(list.size());
+  for (std::size_t b = 0; b < list.size(); ++b)
+    props[b] = computeMeshProperties(list[b]->mesh);
+  vtkSMPTools::For(0, static_cast<vtkIdType>(list.size()),
+    [&](vtkIdType b0, vtkIdType b1)
+    {
+      for (vtkIdType b = b0; b < b1; ++b)
+      {
+        const TriangleMeshDistance distance(list[b]->mesh);
+        const MeshProperties& box = props[b];
+        for (std::size_t a = 0; a < list.size(); ++a)
+        {
+          if (a == static_cast<std::size_t>(b))
+            continue;
+          for (const auto& p : list[a]->mesh.points)
+          {
+            if ((p.array() >= box.boundsMin.array()).all() && (p.array() <= box.boundsMax.array()).all())
+            {
+              const double d = distance.signedDistance(p);
+              if (d < -1e-6)
+              {
+                ++inside[a * list.size() + b];
+                deepest[a * list.size() + b] = std::min(deepest[a * list.size() + b], d);
+              }
+            }
+          }
+        }
+      }
+    });
+  std::size_t pairs = 0, vertices = 0;
+  double worst = 0;
+  for (std::size_t a = 0; a < list.size(); ++a)
+    for (std::size_t b = 0; b < list.size(); ++b)
+    {
+      const std::size_t n = inside[a * list.size() + b];
+      if (!n)
+        continue;
+      ++pairs;
+      vertices += n;
+      worst = std::min(worst, deepest[a * list.size() + b]);
+      if (pairs <= 10)
+        std::printf("#   nesting: %zu vertices of label %d inside label %d, deepest %.3f mm\n", n, list[a]->label,
+        list[b]->label, -deepest[a * list.size() + b]);
+    }
+  std::printf("# nesting of the %zu %s meshes: %zu ordered pairs with vertices inside another's mesh, %zu "
+              "vertices, deepest %.3f mm\n",
+    list.size(), method, pairs, vertices, -worst);
+}
+
+int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, const ReconstructionOptions& chosenOptions,
+  bool nesting)
 {
   const LabelMap fine = readLabelMap(path);
   const LabelMap thick = keepEveryNthSlice(fine, step);
@@ -440,6 +502,13 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
   std::printf("# mls volume within 2 %% of the thick map's for %d of %d labels; wall time mls / slicer %.2f "
               "(%.2f s / %.2f s)\n",
     volumeOk, scored, tMls / tSlicer, tMls, tSlicer);
+  if (nesting)
+  {
+    checkNesting("mls", mls);
+    // For contrast, each label meshed on its own (the smoothing may fold a mesh over itself,
+    // where the sign of the distance, and so the depth, is not reliable).
+    checkNesting("slicer", slicer);
+  }
   return 0;
 }
 } // namespace
@@ -454,6 +523,7 @@ int main(int argc, char** argv)
   std::string atlas;
   std::vector<LabelValue> atlasLabels;
   int step = 4;
+  bool nesting = false;
   bool floor = false;
   // The options --fit, --adaptive-support, --k and --support set, as `gravida reconstruct`.
   ReconstructionOptions chosenOptions;
@@ -490,6 +560,8 @@ int main(int argc, char** argv)
       writeLabels = argv[++i];
     else if (!std::strcmp(argv[i], "--atlas") && i + 1 < argc)
       atlas = argv[++i];
+    else if (!std::strcmp(argv[i], "--nesting"))
+      nesting = true;
     else if (!std::strcmp(argv[i], "--step") && i + 1 < argc)
       step = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--labels") && i + 1 < argc)
@@ -506,7 +578,7 @@ int main(int argc, char** argv)
     }
   }
   if (!atlas.empty())
-    return runAtlas(atlas, atlasLabels, step, chosenOptions);
+    return runAtlas(atlas, atlasLabels, step, chosenOptions, nesting);
   if (methods.empty())
     methods = { ReconstructionMethod::MLS,
       ReconstructionMethod::Poisson,
