@@ -60,7 +60,8 @@ add_library(gravida_filters
 )
 # CGAL in its own object library: its headers are heavy and want -frounding-math, which the
 # other kernels do not need. Linking it below adds its objects and CGAL's libraries only.
-add_library(gravida_filters_cgal OBJECT reconstruction/PoissonSurface.cxx)
+add_library(gravida_filters_cgal OBJECT reconstruction/PoissonSurface.cxx
+  reconstruction/MeshSelfIntersection.cxx)
 target_include_directories(gravida_filters_cgal PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/reconstruction)
 target_link_libraries(gravida_filters_cgal PRIVATE CGAL::CGAL CGAL::Eigen3_support Eigen3::Eigen

@@ -15,7 +15,7 @@
 //     [--step 4] [--nesting]: MLS and Slicer's chain on the thick map, each label scored against two
 //     references on the 1 mm map (Slicer's chain, and the raw discrete flying-edges surface) and
 //     their average; the volume against the thick map's voxels; the wall-time ratio MLS / Slicer;
-//     with --nesting, the vertices of each MLS mesh inside another's.
+//     with --nesting, the vertices of each MLS mesh inside another's, and self-intersections.
 // For each tissue and method: symmetric mean and 95th-percentile surface distance to the exact
 // surface, Hausdorff distance, mean normal deviation (degrees), volume error (%), components and
 // wall time, with the ratios to Slicer's chain measured in the same run.
@@ -23,6 +23,7 @@
 #include "ImageIO.h"
 #include "ImplicitSurfaceMesher.h"
 #include "LabelHistogram.h"
+#include "MeshSelfIntersection.h"
 #include "MlsSurface.h"
 #include "PhantomImaging.h"
 #include "PointCloudIndex.h"
@@ -504,6 +505,25 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
     volumeOk, scored, tMls / tSlicer, tMls, tSlicer);
   if (nesting)
   {
+    // Self-intersections (CGAL), every label's mesh.
+    for (const auto* which : { &mls, &slicer })
+    {
+      std::size_t crossing = 0, pairs = 0, unchecked = 0;
+      for (const auto& [v, surface] : *which)
+      {
+        if (surface.mesh.empty())
+          continue;
+        const SelfIntersectionReport r = selfIntersections(surface.mesh);
+        unchecked += r.checked ? 0 : 1;
+        crossing += r.pairs ? 1 : 0;
+        pairs += r.pairs;
+        if (r.pairs && which == &mls)
+          std::printf("#   self-intersections: label %d, %zu pairs of triangles\n", v, r.pairs);
+      }
+      std::printf("# self-intersections of the %s meshes: %zu labels with crossing triangles (%zu pairs), %zu not "
+                  "manifold (not checked)\n",
+        which == &mls ? "mls" : "slicer", crossing, pairs, unchecked);
+    }
     checkNesting("mls", mls);
     // For contrast, each label meshed on its own (the smoothing may fold a mesh over itself,
     // where the sign of the distance, and so the depth, is not reliable).

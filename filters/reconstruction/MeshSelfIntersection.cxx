@@ -1,0 +1,50 @@
+#include "MeshSelfIntersection.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <array>
+#include <iterator>
+#include <utility>
+#include <vector>
+
+namespace gravida
+{
+
+SelfIntersectionReport selfIntersections(const TriangleMesh& mesh)
+{
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Point = Kernel::Point_3;
+  using Mesh = CGAL::Surface_mesh<Point>;
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  SelfIntersectionReport report;
+  std::vector<Point> points;
+  points.reserve(mesh.points.size());
+  for (const auto& p : mesh.points)
+  {
+    points.emplace_back(p[0], p[1], p[2]);
+  }
+  std::vector<std::array<std::size_t, 3>> faces;
+  faces.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+  {
+    faces.push_back({ { static_cast<std::size_t>(t[0]),
+      static_cast<std::size_t>(t[1]),
+      static_cast<std::size_t>(t[2]) } });
+  }
+  if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
+  {
+    return report;
+  }
+  Mesh m;
+  PMP::polygon_soup_to_polygon_mesh(points, faces, m);
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  PMP::self_intersections<CGAL::Parallel_if_available_tag>(m, std::back_inserter(pairs));
+  report.checked = true;
+  report.pairs = pairs.size();
+  return report;
+}
+
+} // namespace gravida

@@ -1,0 +1,23 @@
+// Whether a triangle mesh crosses itself: CGAL's Polygon_mesh_processing::self_intersections
+// (pairs of triangles that intersect other than along a shared edge or vertex), the check the
+// reconstruction's meshes must pass (issue 14). Compiled with the other CGAL code
+// (gravida_filters_cgal).
+#pragma once
+
+#include "TriangleMesh.h"
+
+#include <cstddef>
+
+namespace gravida
+{
+
+struct SelfIntersectionReport
+{
+  bool checked = false;  ///< false when the mesh is not a manifold CGAL can take (then pairs = 0)
+  std::size_t pairs = 0; ///< pairs of triangles that intersect
+};
+
+/// The pairs of triangles of `mesh` that intersect each other.
+SelfIntersectionReport selfIntersections(const TriangleMesh& mesh);
+
+} // namespace gravida
