@@ -44,6 +44,19 @@ SelfIntersectionReport selfIntersections(const TriangleMesh& mesh)
   PMP::self_intersections<CGAL::Parallel_if_available_tag>(m, std::back_inserter(pairs));
   report.checked = true;
   report.pairs = pairs.size();
+  for (const auto& [f, g] : pairs)
+  {
+    std::vector<Point> a, b;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m))
+      a.push_back(m.point(v));
+    for (auto v : CGAL::vertices_around_face(m.halfedge(g), m))
+      b.push_back(m.point(v));
+    bool touch = false;
+    for (const Point& p : a)
+      for (const Point& q : b)
+        touch = touch || p == q;
+    report.touching += touch ? 1 : 0;
+  }
   return report;
 }
 

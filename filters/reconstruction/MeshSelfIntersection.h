@@ -15,6 +15,9 @@ struct SelfIntersectionReport
 {
   bool checked = false;  ///< false when the mesh is not a manifold CGAL can take (then pairs = 0)
   std::size_t pairs = 0; ///< pairs of triangles that intersect
+  /// Of those, pairs with a vertex at the very same place (two vertices of one position, not
+  /// shared): they touch there, which CGAL counts as an intersection.
+  std::size_t touching = 0;
 };
 
 /// The pairs of triangles of `mesh` that intersect each other.

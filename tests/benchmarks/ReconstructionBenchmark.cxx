@@ -508,7 +508,7 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
     // Self-intersections (CGAL), every label's mesh.
     for (const auto* which : { &mls, &slicer })
     {
-      std::size_t crossing = 0, pairs = 0, unchecked = 0;
+      std::size_t crossing = 0, pairs = 0, touching = 0, unchecked = 0;
       for (const auto& [v, surface] : *which)
       {
         if (surface.mesh.empty())
@@ -517,12 +517,14 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
         unchecked += r.checked ? 0 : 1;
         crossing += r.pairs ? 1 : 0;
         pairs += r.pairs;
-        if (r.pairs && which == &mls)
-          std::printf("#   self-intersections: label %d, %zu pairs of triangles\n", v, r.pairs);
+        touching += r.touching;
+        if (r.pairs > r.touching && which == &mls)
+          std::printf("#   self-intersections: label %d, %zu pairs of triangles (%zu touching at a point)\n", v,
+            r.pairs, r.touching);
       }
-      std::printf("# self-intersections of the %s meshes: %zu labels with crossing triangles (%zu pairs), %zu not "
-                  "manifold (not checked)\n",
-        which == &mls ? "mls" : "slicer", crossing, pairs, unchecked);
+      std::printf("# self-intersections of the %s meshes: %zu labels with intersecting triangles (%zu pairs, %zu of "
+                  "them touching at a vertex's place only), %zu not manifold (not checked)\n",
+        which == &mls ? "mls" : "slicer", crossing, pairs, touching, unchecked);
     }
     checkNesting("mls", mls);
     // For contrast, each label meshed on its own (the smoothing may fold a mesh over itself,
