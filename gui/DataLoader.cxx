@@ -24,8 +24,11 @@
 #include <exception>
 #include <fstream>
 #include <functional>
+#include <iomanip>
+#include <map>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 namespace gravida
@@ -417,6 +420,157 @@ std::vector<SceneObjectPtr> modelFolderObjects(const fs::path& dir)
   return out;
 }
 
+/// A `gravida voxelize` output folder: its report says so.
+bool isVoxelFolder(const fs::path& dir)
+{
+  std::error_code ec;
+  if (!fs::exists(dir / "report.json", ec))
+  {
+    return false;
+  }
+  try
+  {
+    std::ifstream in(dir / "report.json");
+    const auto doc = nlohmann::json::parse(in);
+    return doc.value("generator", "") == "gravida voxelize";
+  }
+  catch (const std::exception&)
+  {
+    return false;
+  }
+}
+
+/// One line of a CSV file: fields split at commas outside double quotes, quotes removed.
+std::vector<std::string> csvFields(const std::string& line)
+{
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (char c : line)
+  {
+    if (c == '"')
+    {
+      quoted = !quoted;
+    }
+    else if (c == ',' && !quoted)
+    {
+      out.emplace_back();
+    }
+    else if (c != '\r')
+    {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+/// The tissue properties of a voxel model's tissues.csv, as the status bar shows them per label.
+std::map<LabelValue, std::string> voxelTissueDetails(const fs::path& csv, double frequency)
+{
+  std::ifstream in(csv);
+  std::string line;
+  if (!std::getline(in, line))
+  {
+    throw IOError(csv, "is empty");
+  }
+  const std::vector<std::string> header = csvFields(line);
+  auto column = [&](const char* name)
+  {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end())
+    {
+      throw IOError(csv, std::string("has no column ") + name);
+    }
+    return std::size_t(it - header.begin());
+  };
+  const std::size_t id = column("id"), gabriel = column("gabriel_tissue"),
+                    sigma = column("conductivity_s_per_m"), eps = column("relative_permittivity"),
+                    rho = column("density_kg_per_m3");
+  std::ostringstream f;
+  f << std::setprecision(4) << frequency / 1e6 << " MHz";
+  std::map<LabelValue, std::string> out;
+  int row = 1;
+  while (std::getline(in, line))
+  {
+    ++row;
+    if (line.empty())
+    {
+      continue;
+    }
+    const std::vector<std::string> v = csvFields(line);
+    try
+    {
+      if (v.size() < header.size())
+      {
+        throw std::invalid_argument("too few fields");
+      }
+      std::ostringstream s;
+      s << std::setprecision(3) << "(" << v[gabriel] << ": σ " << std::stod(v[sigma])
+        << " S/m, εr " << std::stod(v[eps]) << " at " << f.str() << ", "
+        << std::lround(std::stod(v[rho])) << " kg/m³)";
+      out[LabelValue(std::stoi(v[id]))] = s.str();
+    }
+    catch (const std::exception& e)
+    {
+      throw IOError(csv, "line " + std::to_string(row) + " cannot be read (" + e.what() + ")");
+    }
+  }
+  return out;
+}
+
+/// A voxel model folder: the grid with its table and tissue properties, and the model folder it
+/// was made from when it is still there (its meshes' outlines over the voxels).
+void planVoxelFolder(LoadPlan& plan, const fs::path& dir, std::vector<fs::path>& modelFolders)
+{
+  const std::string group = groupName(dir);
+  std::ifstream in(dir / "report.json");
+  const auto doc = nlohmann::json::parse(in);
+  double frequency = 64e6;
+  if (doc.contains("frequencies_hz") && doc["frequencies_hz"].is_array() && !doc["frequencies_hz"].empty())
+  {
+    frequency = doc["frequencies_hz"][0].get<double>();
+  }
+  std::error_code ec;
+  fs::path grid = dir / "labels.nii.gz";
+  if (!fs::exists(grid, ec))
+  {
+    grid = dir / "labels.mha";
+  }
+  if (!fs::exists(grid, ec))
+  {
+    throw IOError(dir, "is a voxel model folder without labels.nii.gz or labels.mha");
+  }
+  fs::path csv = dir / "tissues.csv";
+  if (!fs::exists(csv, ec))
+  {
+    std::ostringstream name;
+    name << "tissues_" << std::setprecision(12) << frequency << "Hz.csv";
+    csv = dir / name.str();
+  }
+  const std::map<LabelValue, std::string> details =
+    fs::exists(csv, ec) ? voxelTissueDetails(csv, frequency) : std::map<LabelValue, std::string>{};
+  plan.add(
+    [grid, group, details]
+    {
+      auto o = labelObject(grid, group, "voxel model");
+      o->labelDetails = details;
+      return o;
+    });
+  fs::path model = doc.value("model", "");
+  if (model.is_relative() && !fs::exists(model / "body.vtp", ec))
+  {
+    model = dir.parent_path() / model; // written from the folder above, as the demo does
+  }
+  if (!model.empty() && fs::exists(model / "body.vtp", ec))
+  {
+    modelFolders.push_back(model);
+  }
+  else if (!model.empty())
+  {
+    plan.Notes.push_back(dir.string() + ": the model folder it was made from (" + model.string() +
+                         ") is gone; only the voxels are shown");
+  }
+}
+
 bool isPhantomFolder(const fs::path& dir)
 {
   std::error_code ec;
@@ -496,6 +650,10 @@ LoadedData loadPaths(const std::vector<fs::path>& paths, const ProgressCallback&
       if (isModelFolder(path))
       {
         modelFolders.push_back(path);
+      }
+      else if (isVoxelFolder(path))
+      {
+        planVoxelFolder(plan, path, modelFolders);
       }
       else if (isPhantomFolder(path))
       {

@@ -3,6 +3,8 @@
 //     landmarks.mrk.json;
 //   - a phantom folder (gravida phantom): labels.nii.gz with labels.txt, image.nii.gz,
 //     landmarks.mrk.json, truth/<tissue>.vtp;
+//   - a voxel model folder (gravida voxelize): the grid with labels.txt and the tissue properties
+//     of tissues.csv per label, and the model folder of its report when that still exists;
 //   - a reconstruct output folder (report.json and one mesh per tissue), with the label map it
 //     was made from (report.json's "input") and the image beside that when they still exist;
 //   - a folder of meshes; otherwise a folder is read as a DICOM series;

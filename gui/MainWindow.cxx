@@ -627,6 +627,10 @@ void MainWindow::showCursorInfo(const Eigen::Vector3d& lps)
     tissue = v == 0
                ? QString("label 0 (background)")
                : QString("label %1 %2").arg(v).arg(QString::fromStdString(labels->table.nameOf(v)));
+    if (const auto d = labels->labelDetails.find(v); d != labels->labelDetails.end())
+    {
+      tissue += " " + QString::fromStdString(d->second);
+    }
   }
   ValueLabel->setText(value);
   TissueLabel->setText(tissue);

@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -64,6 +65,9 @@ struct SceneObject
   // Labels: the map and its table (names, colours; the table's visibility per label).
   std::shared_ptr<const LabelMap> labels;
   LabelTable table;
+  /// Per label, what the status bar adds after the tissue's name: a voxel model's tissue
+  /// properties (conductivity, permittivity, density at its frequency).
+  std::map<LabelValue, std::string> labelDetails;
 
   // Mesh: kernel and VTK forms of the same triangles, and a lighter copy for the 3-D view.
   MeshRole role = MeshRole::Other;

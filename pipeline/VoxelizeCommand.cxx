@@ -237,7 +237,7 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
   }
   nlohmann::json doc;
   doc["generator"] = "gravida voxelize";
-  doc["model"] = job.modelFolder.string();
+  doc["model"] = std::filesystem::absolute(job.modelFolder).lexically_normal().string();
   doc["spacing_mm"] = job.options.spacing;
   doc["grid"] = { { "size", g.size },
     { "origin_lps_mm", { g.origin.x(), g.origin.y(), g.origin.z() } },

@@ -5,6 +5,9 @@
 
 #include "DataLoader.h"
 #include "IOError.h"
+#include "ModelFolder.h"
+#include "SphericalWomanModel.h"
+#include "VoxelizeCommand.h"
 #include "SliceComposer.h"
 #include "SliceGeometry.h"
 #include "WorkstationArguments.h"
@@ -14,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 using namespace gravida;
 namespace fs = std::filesystem;
@@ -232,4 +236,54 @@ TEST(DataLoader, APhantomFolderAndSingleFiles)
   {
     EXPECT_NE(std::string(e.what()).find("truncated.nii.gz"), std::string::npos) << e.what();
   }
+}
+
+TEST(DataLoader, AVoxelModelFolderWithItsTissuePropertiesAndItsModel)
+{
+  // A model of spheres voxelised by gravida voxelize at 128 MHz: the folder opens as the grid
+  // (its label table, each tissue's properties for the status bar) and the model it came from.
+  const fs::path model = scratch("spheres-model"), voxels = scratch("spheres-voxels");
+  fs::remove_all(model);
+  fs::remove_all(voxels);
+  writeModelFolder(model, gravida::testing::sphericalModel());
+  VoxelizeJob job;
+  job.modelFolder = model;
+  job.options.spacing = 4;
+  job.frequencies = { 128e6 };
+  job.formats = { "nifti" };
+  job.pictures = false;
+  job.outputFolder = voxels;
+  std::ostringstream log;
+  runVoxelizeJob(job, log);
+  const LoadedData d = loadPaths({ voxels });
+  int grids = 0, meshes = 0;
+  for (const auto& o : d.objects)
+  {
+    if (o->kind == ObjectKind::Labels)
+    {
+      ++grids;
+      EXPECT_EQ(o->name, "voxel model");
+      EXPECT_EQ(o->table.nameOf(4), "amniotic fluid");
+      ASSERT_TRUE(o->labelDetails.count(20)) << "maternal body";
+      // Muscle at 128 MHz, Gabriel's model: 0.719 S/m, 63.5 (IFAC).
+      const std::string& m = o->labelDetails.at(20);
+      EXPECT_NE(m.find("Muscle"), std::string::npos) << m;
+      EXPECT_NE(m.find("0.719 S/m"), std::string::npos) << m;
+      EXPECT_NE(m.find("63.5"), std::string::npos) << m;
+      EXPECT_NE(m.find("128 MHz"), std::string::npos) << m;
+      EXPECT_NE(m.find("1090 kg"), std::string::npos) << m;
+      EXPECT_TRUE(o->labelDetails.count(4)) << "amniotic fluid";
+      EXPECT_EQ(o->labelDetails.count(0), 0u);
+    }
+    meshes += o->kind == ObjectKind::Mesh;
+  }
+  EXPECT_EQ(grids, 1);
+  EXPECT_GE(meshes, 4) << "the body, the unit's tissues and the bone of the model folder";
+
+  // Its model gone: the voxels alone, with a note.
+  fs::remove_all(model);
+  const LoadedData alone = loadPaths({ voxels });
+  ASSERT_EQ(alone.objects.size(), 1u);
+  ASSERT_FALSE(alone.notes.empty());
+  EXPECT_NE(alone.notes.front().find("is gone"), std::string::npos);
 }
