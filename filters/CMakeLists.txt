@@ -13,6 +13,7 @@ add_library(gravida_filters
   ImplicitSurfaceMesher.cxx
   PartitionMesher.cxx
   voxelization/MeshVoxelization.cxx
+  voxelization/DebyeFit.cxx
   voxelization/TissueProperties.cxx
   voxelization/TissueVoxelization.cxx
   voxelization/ModelVoxelization.cxx

@@ -6,9 +6,11 @@
 #include <hdf5.h>
 
 #include <array>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <sstream>
 
 namespace gravida
 {
@@ -52,6 +54,23 @@ void writeGprMaxModel(const std::filesystem::path& folder, const ImageVolume<std
   if (materials.size() > 32767)
   {
     throw IOError(folder, "too many materials for gprMax's int16 indices");
+  }
+  {
+    const auto& s = labels.geometry.spacing;
+    const double dt = 1 / (299792458.0 * std::sqrt(1e6 / (s[0] * s[0]) + 1e6 / (s[1] * s[1]) + 1e6 / (s[2] * s[2])));
+    for (const auto& m : materials)
+    {
+      for (const auto& pole : m.debyePoles)
+      {
+        if (!(pole.second > dt))
+        {
+          std::ostringstream msg;
+          msg << "the Debye relaxation time " << pole.second << " s of " << m.name
+              << " is not above the grid's time step " << dt << " s";
+          throw IOError(folder / "materials.txt", msg.str());
+        }
+      }
+    }
   }
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
@@ -139,6 +158,15 @@ void writeGprMaxModel(const std::filesystem::path& folder, const ImageVolume<std
       {
         out << "#material: " << m.relativePermittivity << " " << m.conductivity << " "
             << m.relativePermeability << " " << m.magneticLoss << " " << gprMaxName(m.name) << "\n";
+        if (!m.debyePoles.empty())
+        {
+          out << "#add_dispersion_debye: " << m.debyePoles.size();
+          for (const auto& [delta, tau] : m.debyePoles)
+          {
+            out << " " << delta << " " << tau;
+          }
+          out << " " << gprMaxName(m.name) << "\n";
+        }
       }
       if (!out)
       {

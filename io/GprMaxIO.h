@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gravida
@@ -23,12 +24,16 @@ struct GprMaxMaterial
   double conductivity = 0; ///< S/m
   double relativePermeability = 1;
   double magneticLoss = 0; ///< Ohm/m
+  /// Debye poles (delta e_r, relaxation time s) for #add_dispersion_debye; then
+  /// relativePermittivity is e_inf and conductivity the static one. Empty: a constant medium.
+  std::vector<std::pair<double, double>> debyePoles;
 };
 
 /// Writes folder/model.h5, folder/materials.txt and folder/model.in (creating the folder). Labels
 /// not among the materials (0, air) become -1. The grid's x, y, z are gprMax's. `frequency` is only
 /// named in the input's title. Throws IOError on a failed write, a label of the grid without a
-/// material or more than 32767 materials.
+/// material, more than 32767 materials, or a Debye relaxation time not above the grid's Courant
+/// time step (gprMax requires it).
 void writeGprMaxModel(const std::filesystem::path& folder, const ImageVolume<std::uint8_t>& labels,
   const std::vector<GprMaxMaterial>& materials, double frequency);
 

@@ -1,6 +1,7 @@
 #include "VoxelizeCommand.h"
 
 #include "AtomicFile.h"
+#include "DebyeFit.h"
 #include "GprMaxIO.h"
 #include "IOError.h"
 #include "ImageIO.h"
@@ -175,6 +176,7 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
       { "properties", props } });
   }
   std::vector<GprMaxMaterial> materials; // one per index used: the tissues with voxels
+  nlohmann::json debyeJson = nlohmann::json::array();
   for (std::size_t i = 0; i < vm.tissues.size(); ++i)
   {
     const TissueProperty* t = vm.tissues[i];
@@ -183,7 +185,36 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
       continue;
     }
     const Dielectric d = t->dielectricAt(freqs.front());
-    materials.push_back({ std::uint8_t(t->label), t->name, d.relativePermittivity, d.conductivity, 1, 0 });
+    materials.push_back({ std::uint8_t(t->label), t->name, d.relativePermittivity, d.conductivity, 1, 0, {} });
+    if (job.debye)
+    {
+      DebyeFitOptions fo;
+      fo.minFrequency = std::min(fo.minFrequency, *std::min_element(freqs.begin(), freqs.end()));
+      fo.maxFrequency = std::max(fo.maxFrequency, *std::max_element(freqs.begin(), freqs.end()));
+      // gprMax needs every relaxation time above its time step (the Courant limit of the grid).
+      const auto& s = g.spacing;
+      fo.minimumTau = 2 / (299792458.0 * std::sqrt(1e6 / (s[0] * s[0]) + 1e6 / (s[1] * s[1]) + 1e6 / (s[2] * s[2])));
+      const DebyeModel m = fitDebye([&](double f) { return t->complexPermittivity(f); }, fo);
+      materials.back().relativePermittivity = m.epsInfinity;
+      materials.back().conductivity = m.conductivity;
+      double worst = 0;
+      for (double f : freqs)
+      {
+        const Dielectric cc = t->dielectricAt(f), db = dielectricOf(m.complexPermittivity(f), f);
+        worst = std::max({ worst, std::abs(db.conductivity / cc.conductivity - 1),
+          std::abs(db.relativePermittivity / cc.relativePermittivity - 1) });
+      }
+      nlohmann::json poles = nlohmann::json::array();
+      for (const auto& pole : m.poles)
+      {
+        materials.back().debyePoles.emplace_back(pole.delta, pole.tau);
+        poles.push_back({ { "delta", pole.delta }, { "tau_s", pole.tau } });
+      }
+      debyeJson.push_back({ { "tissue", t->name }, { "eps_infinity", m.epsInfinity },
+        { "static_conductivity_s_per_m", m.conductivity }, { "poles", poles },
+        { "band_hz", { fo.minFrequency, fo.maxFrequency } },
+        { "largest_relative_error_at_the_frequencies", worst } });
+    }
   }
   std::sort(materials.begin(), materials.end(),
     [](const GprMaxMaterial& a, const GprMaxMaterial& b) { return a.label < b.label; });
@@ -255,7 +286,8 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
                                       { "materials", "gprmax/materials.txt" },
                                       { "input", "gprmax/model.in" },
                                       { "frequency_hz", freqs.front() },
-                                      { "dispersion", "none: each tissue's properties at that frequency" } }
+                                      { "dispersion", job.debye ? nlohmann::json{ { "model", "multi-pole Debye (#add_dispersion_debye), fitted to Gabriel's Cole-Cole" }, { "materials", debyeJson } }
+                                                                : nlohmann::json("none: each tissue's properties at that frequency") } }
                                   : nlohmann::json();
   doc["notes"] = vm.notes;
   doc["warnings"] = nlohmann::json::array();

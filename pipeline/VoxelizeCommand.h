@@ -22,6 +22,10 @@ struct VoxelizeJob
   std::vector<double> frequencies;                         ///< Hz; empty: 64 MHz
   std::vector<std::string> formats{ "nifti", "mha", "gprmax" };
   bool pictures = true;
+  /// gprMax materials as multi-pole Debye media fitted to the Cole-Cole model over a band holding
+  /// 50 MHz - 3 GHz and every frequency asked (#add_dispersion_debye); false: constant properties at
+  /// the first frequency.
+  bool debye = false;
   std::filesystem::path outputFolder;
 };
 

@@ -174,6 +174,7 @@ int main(int argc, char** argv)
   gravida::VoxelizeJob vj;
   std::string voxModel, voxOut, voxFormats = "nifti,mha,gprmax";
   bool voxNoPictures = false;
+  std::string voxDispersion = "none";
   voxelize->add_option("MODEL_DIR", voxModel, "Model folder (embed, simulate or fat output)")->required();
   voxelize->add_option("--spacing", vj.options.spacing, "Voxel size, mm (default 2)");
   voxelize->add_option("--frequency", vj.frequencies, "Frequencies of the tissue properties, Hz (default 64e6)");
@@ -181,6 +182,9 @@ int main(int argc, char** argv)
   voxelize->add_flag("--no-self-intersection-check", [&](std::int64_t) { vj.options.checkSelfIntersections = false; },
     "Voxelise a mesh that crosses itself by its winding number instead of refusing it (and skip the check's seconds)");
   voxelize->add_flag("--no-pictures", voxNoPictures, "Skip the slice pictures");
+  voxelize->add_option("--dispersion", voxDispersion,
+    "gprMax materials: none (the properties at the first frequency, default) or debye (multi-pole Debye fits of the Cole-Cole model, 50 MHz - 3 GHz and the frequencies asked)")
+    ->check(CLI::IsMember({ "none", "debye" }));
   voxelize->add_option("-o,--output", voxOut, "Output folder")->required();
 
   // simulate
@@ -368,6 +372,7 @@ int main(int argc, char** argv)
       vj.modelFolder = voxModel;
       vj.outputFolder = voxOut;
       vj.pictures = !voxNoPictures;
+      vj.debye = voxDispersion == "debye";
       vj.formats.clear();
       std::istringstream formats(voxFormats);
       for (std::string f; std::getline(formats, f, ',');)

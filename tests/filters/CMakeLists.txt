@@ -55,6 +55,6 @@ vtk_module_autoinit(TARGETS gravida_physics_tests MODULES ${VTK_LIBRARIES})
 include(${ITK_USE_FILE})
 gravida_add_gtest(gravida_voxelization_tests
   SOURCES voxelization/DielectricTest.cxx voxelization/TissueVoxelizationTest.cxx
-    voxelization/ModelVoxelizationTest.cxx
+    voxelization/ModelVoxelizationTest.cxx voxelization/DebyeFitTest.cxx
   LIBS gravida_io gravida_filters)
 vtk_module_autoinit(TARGETS gravida_voxelization_tests MODULES ${VTK_LIBRARIES})

@@ -42,9 +42,9 @@ ImageVolume<std::uint8_t> sampleGrid()
 }
 
 const std::vector<GprMaxMaterial> sampleMaterials = {
-  { 4, "amniotic fluid", 97.3, 2.07, 1, 0 },
-  { 6, "fetal body {x}", 72.2, 0.688, 1, 0 },
-  { 20, "maternal: body", 72.2, 0.688, 1, 0 },
+  { 4, "amniotic fluid", 97.3, 2.07, 1, 0, {} },
+  { 6, "fetal body {x}", 72.2, 0.688, 1, 0, {} },
+  { 20, "maternal: body", 72.2, 0.688, 1, 0, {} },
 };
 
 std::string slurp(const fs::path& f)

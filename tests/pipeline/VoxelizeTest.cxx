@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -233,6 +235,81 @@ TEST(Voxelize, OneTablePerFrequencyWithThePublishedValuesAndOnlyTheFormatsAsked)
     }
   }
   EXPECT_EQ(checked, 8u); // muscle twice (the maternal and the fetal body) at both frequencies
+}
+
+TEST(Voxelize, DebyeMaterialsForGprMaxReproduceThePublishedValues)
+{
+  // --dispersion debye: each #material line (e_inf, static sigma) has its #add_dispersion_debye
+  // line; the medium written, evaluated here from the file, gives the IFAC values of muscle (the
+  // maternal body) at 64 MHz, 900 MHz and 2.45 GHz within 1 %, and every relaxation time exceeds
+  // the grid's Courant step.
+  const fs::path out = scratch("debye");
+  const auto r = gravidaRun("voxelize " + modelFolder().string() +
+                            " --spacing 4 --dispersion debye --format gprmax --no-pictures -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out / "gprmax" / "materials.txt");
+  std::map<std::string, std::pair<double, double>> material; // name: e_inf, sigma
+  std::map<std::string, std::vector<std::pair<double, double>>> poles;
+  std::string line;
+  int materials = 0, dispersions = 0;
+  while (std::getline(in, line))
+  {
+    std::istringstream s(line);
+    std::string key, name;
+    s >> key;
+    if (key == "#material:")
+    {
+      double e, sigma, mu, loss;
+      s >> e >> sigma >> mu >> loss >> name;
+      material[name] = { e, sigma };
+      ++materials;
+    }
+    else if (key == "#add_dispersion_debye:")
+    {
+      int n = 0;
+      s >> n;
+      std::vector<std::pair<double, double>> p(static_cast<std::size_t>(n));
+      for (auto& [d, t] : p)
+      {
+        s >> d >> t;
+      }
+      s >> name;
+      ASSERT_TRUE(s) << line;
+      poles[name] = p;
+      ++dispersions;
+    }
+  }
+  EXPECT_GT(materials, 2);
+  EXPECT_EQ(materials, dispersions);
+  const double dt = 4e-3 / (299792458.0 * std::sqrt(3.0));
+  for (const auto& [name, p] : poles)
+  {
+    EXPECT_TRUE(material.count(name)) << name;
+    for (const auto& [d, t] : p)
+    {
+      EXPECT_GT(d, 0) << name;
+      EXPECT_GT(t, dt) << name;
+    }
+  }
+  ASSERT_TRUE(poles.count("maternal_body"));
+  struct Value
+  {
+    double f, sigma, eps;
+  };
+  const double e0 = 8.8541878128e-12;
+  for (const Value& v : { Value{ 64e6, 0.68821, 72.235 }, Value{ 900e6, 0.94294, 55.032 }, Value{ 2.45e9, 1.7388, 52.729 } })
+  {
+    const double w = 2 * M_PI * v.f;
+    std::complex<double> e = material["maternal_body"].first + material["maternal_body"].second / (std::complex<double>(0, 1) * w * e0);
+    for (const auto& [d, t] : poles["maternal_body"])
+    {
+      e += d / (1.0 + std::complex<double>(0, 1) * w * t);
+    }
+    EXPECT_NEAR(e.real(), v.eps, 0.01 * v.eps) << v.f;
+    EXPECT_NEAR(-w * e0 * e.imag(), v.sigma, 0.01 * v.sigma) << v.f;
+  }
+  const auto report = nlohmann::json::parse(std::ifstream(out / "report.json"));
+  EXPECT_TRUE(report["gprmax"]["dispersion"].is_object()) << report["gprmax"].dump();
 }
 
 TEST(Voxelize, BadInputIsRefusedWithNothingWritten)
