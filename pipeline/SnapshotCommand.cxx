@@ -8,6 +8,8 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkTextProperty.h>
+#include <vtkTextRenderer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkPointData.h>
 
@@ -21,10 +23,73 @@ namespace gravida
 namespace
 {
 // One slice of an image with labels blended over it (either may be null), at true aspect.
+// The width in pixels of `text` at `size` points (0 without a text renderer).
+int textWidth(const std::string& text, int size)
+{
+  vtkTextRenderer* renderer = vtkTextRenderer::GetInstance();
+  if (!renderer)
+  {
+    return 0;
+  }
+  vtkNew<vtkTextProperty> prop;
+  prop->SetFontSize(size);
+  prop->SetFontFamilyToArial();
+  int box[4] = { 0, 0, 0, 0 };
+  renderer->GetBoundingBox(prop, text, box, 72);
+  return box[1] - box[0] + 1;
+}
+
+// Draws `text` (black on white) into the RGB image at (x, y) from the top-left, by VTK's FreeType
+// text renderer (no window); returns false when no text renderer is available.
+bool drawText(vtkImageData* rgbImage, const std::string& text, int x, int y, int size)
+{
+  vtkTextRenderer* renderer = vtkTextRenderer::GetInstance();
+  if (!renderer)
+  {
+    return false;
+  }
+  vtkNew<vtkTextProperty> prop;
+  prop->SetFontSize(size);
+  prop->SetColor(0, 0, 0);
+  prop->SetFontFamilyToArial();
+  vtkNew<vtkImageData> glyphs;
+  if (!renderer->RenderString(prop, text, glyphs, nullptr, 72) || glyphs->GetNumberOfScalarComponents() < 4)
+  {
+    return false;
+  }
+  int gd[3], od[3];
+  glyphs->GetDimensions(gd);
+  rgbImage->GetDimensions(od);
+  int te[4] = { 0, 0, 0, 0 };
+  renderer->GetBoundingBox(prop, text, te, 72);
+  const int tw = te[1] - te[0] + 1, th = te[3] - te[2] + 1;
+  auto* src = static_cast<unsigned char*>(glyphs->GetScalarPointer());
+  auto* dst = static_cast<unsigned char*>(rgbImage->GetScalarPointer());
+  for (int j = 0; j < std::min(th, gd[1]); ++j)
+  {
+    for (int i = 0; i < std::min(tw, gd[0]); ++i)
+    {
+      const int ox = x + i, oy = od[1] - 1 - (y + (th - 1 - j)); // image rows run bottom-up
+      if (ox < 0 || ox >= od[0] || oy < 0 || oy >= od[1])
+      {
+        continue;
+      }
+      const unsigned char* s = src + 4 * (std::size_t(j) * std::size_t(gd[0]) + std::size_t(i));
+      unsigned char* d = dst + 3 * (std::size_t(oy) * std::size_t(od[0]) + std::size_t(ox));
+      const double a = s[3] / 255.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        d[k] = static_cast<unsigned char>(std::lround((1 - a) * d[k] + a * s[k]));
+      }
+    }
+  }
+  return true;
+}
+
 template <typename LabelVolume>
 void renderSlice(const IntensityImage* image, const LabelVolume* labels, const LabelTable& table,
   const std::string& plane, int index, double opacity, const std::filesystem::path& output,
-  double pixel = 0)
+  double pixel = 0, const std::vector<std::pair<LabelValue, std::string>>* legend = nullptr)
 {
   const ImageGeometry& g = image ? image->geometry : labels->geometry;
   // In-plane axes (u, v) and the slice axis w, in index space.
@@ -110,6 +175,48 @@ void renderSlice(const IntensityImage* image, const LabelVolume* labels, const L
         p[k] = static_cast<unsigned char>(std::lround(c[k]));
       }
     }
+  if (legend && !legend->empty())
+  {
+    // A panel under the slice: one row a tissue, its colour and its line of text.
+    const int row = 22, pad = 6, panelH = pad + row * int(legend->size());
+    int widest = 0;
+    for (const auto& entry : *legend)
+    {
+      widest = std::max(widest, textWidth(entry.second, 14));
+    }
+    const int PW = std::max(W, pad + 32 + widest + pad);
+    vtkNew<vtkImageData> framed;
+    framed->SetDimensions(PW, H + panelH, 1);
+    framed->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+    auto* f = static_cast<unsigned char*>(framed->GetScalarPointer());
+    std::fill(f, f + 3 * std::size_t(PW) * std::size_t(H + panelH), static_cast<unsigned char>(255));
+    for (int y = 0; y < H; ++y) // the slice at the top (rows run bottom-up)
+    {
+      std::copy(rgb + 3 * std::size_t(y) * std::size_t(W), rgb + 3 * (std::size_t(y) + 1) * std::size_t(W),
+        f + 3 * ((std::size_t(y) + std::size_t(panelH)) * std::size_t(PW)));
+      std::fill(f + 3 * ((std::size_t(y) + std::size_t(panelH)) * std::size_t(PW) + std::size_t(W)),
+        f + 3 * ((std::size_t(y) + std::size_t(panelH) + 1) * std::size_t(PW)), static_cast<unsigned char>(0));
+    }
+    for (std::size_t r = 0; r < legend->size(); ++r)
+    {
+      const LabelEntry* e = table.find((*legend)[r].first);
+      const std::array<int, 3> col = e ? e->rgb : std::array<int, 3>{ { 255, 0, 255 } };
+      const int top = H + pad + row * int(r); // from the top
+      for (int y = top + 3; y < top + row - 3; ++y)
+      {
+        for (int x = pad; x < pad + 24; ++x)
+        {
+          unsigned char* d = f + 3 * (std::size_t(H + panelH - 1 - y) * std::size_t(PW) + std::size_t(x));
+          for (int k = 0; k < 3; ++k)
+          {
+            d[k] = static_cast<unsigned char>(col[std::size_t(k)]);
+          }
+        }
+      }
+      drawText(framed, (*legend)[r].second, pad + 32, top + 3, 14);
+    }
+    out->ShallowCopy(framed);
+  }
   // The PNG's first row is the image's last: superior (axial: anterior) is up, patient right on
   // the left, as radiologists read.
   vtkNew<vtkPNGWriter> writer;
@@ -160,9 +267,11 @@ void runSnapshot(const SnapshotJob& job)
 }
 
 void writeLabelSlicePng(const ImageVolume<std::uint8_t>& labels, const LabelTable& table,
-  const std::string& plane, int index, const std::filesystem::path& output, double pixel)
+  const std::string& plane, int index, const std::filesystem::path& output, double pixel,
+  const std::vector<std::pair<LabelValue, std::string>>& legend)
 {
-  renderSlice<ImageVolume<std::uint8_t>>(nullptr, &labels, table, plane, index, 1.0, output, pixel);
+  renderSlice<ImageVolume<std::uint8_t>>(nullptr, &labels, table, plane, index, 1.0, output, pixel,
+    legend.empty() ? nullptr : &legend);
 }
 
 } // namespace gravida

@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <vector>
+#include <utility>
 #include <optional>
 #include <string>
 
@@ -28,8 +30,10 @@ void runSnapshot(const SnapshotJob& job);
 
 /// One slice (index -1: the middle) of a one-byte label grid, the voxel model, in the table's
 /// colours, at true aspect, as radiologists read it; square pixels of `pixel` mm (0: the finer
-/// in-plane spacing).
+/// in-plane spacing). A `legend` adds a panel under the slice: per entry its label's colour and the
+/// text (drawn by VTK's FreeType renderer, no window).
 void writeLabelSlicePng(const ImageVolume<std::uint8_t>& labels, const LabelTable& table,
-  const std::string& plane, int index, const std::filesystem::path& output, double pixel = 0);
+  const std::string& plane, int index, const std::filesystem::path& output, double pixel = 0,
+  const std::vector<std::pair<LabelValue, std::string>>& legend = {});
 
 } // namespace gravida

@@ -257,13 +257,30 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
   }
   if (job.pictures)
   {
+    // The legend: every tissue of the grid, its properties at the first frequency.
+    std::vector<std::pair<LabelValue, std::string>> legend;
+    for (std::size_t i = 0; i < vm.tissues.size(); ++i)
+    {
+      if (vm.figures[i].voxels == 0)
+      {
+        continue;
+      }
+      const TissueProperty& t = *vm.tissues[i];
+      const Dielectric d = t.dielectricAt(freqs.front());
+      std::ostringstream s;
+      // ASCII: VTK's embedded fonts have no Greek letters.
+      s << std::setprecision(3) << t.name << " (" << t.gabriel << "): sigma " << d.conductivity
+        << " S/m, eps_r " << d.relativePermittivity << " at " << freqs.front() / 1e6 << " MHz, "
+        << std::fixed << std::setprecision(1) << double(vm.figures[i].voxels) * voxelMl << " mL";
+      legend.emplace_back(t.label, s.str());
+    }
     const std::pair<const char*, int> planes[] = { { "axial", int(std::lround(ci.z())) },
       { "coronal", int(std::lround(ci.y())) }, { "sagittal", int(std::lround(ci.x())) } };
     for (const auto& [plane, index] : planes)
     {
       // Pixels of a millimetre at most: a coarse grid is drawn large enough to read.
       writeLabelSlicePng(vm.labels, present, plane, index, dir / (std::string(plane) + ".png"),
-        std::min({ 1.0, g.spacing[0], g.spacing[1], g.spacing[2] }));
+        std::min({ 1.0, g.spacing[0], g.spacing[1], g.spacing[2] }), legend);
     }
   }
   nlohmann::json doc;

@@ -9,11 +9,16 @@
 #include "CliRun.h"
 #include "GprMaxIO.h"
 #include "ImageIO.h"
+#include "LabelTableIO.h"
 #include "MeshIO.h"
 #include "ModelFolder.h"
 #include "TestSupport.h"
 
 #include <nlohmann/json.hpp>
+
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
 
 #include <gtest/gtest.h>
 
@@ -235,6 +240,45 @@ TEST(Voxelize, OneTablePerFrequencyWithThePublishedValuesAndOnlyTheFormatsAsked)
     }
   }
   EXPECT_EQ(checked, 8u); // muscle twice (the maternal and the fetal body) at both frequencies
+}
+
+TEST(Voxelize, TheSlicePicturesCarryALegendOfTheTissues)
+{
+  // axial.png: the slice at 1 mm pixels (the 2 mm grid twice), then one legend row of 22 pixels
+  // a tissue with voxels, each row's swatch in that tissue's colour of labels.txt, in the order of
+  // tissues.csv.
+  const fs::path out = voxelized();
+  const LabelMap nii = readLabelMap(out / "labels.nii.gz");
+  const auto rows = csvRows(out / "tissues.csv");
+  std::vector<int> ids;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+  {
+    if (std::stol(rows[i][6]) > 0)
+    {
+      ids.push_back(std::stoi(rows[i][0]));
+    }
+  }
+  ASSERT_GE(ids.size(), 4u);
+  vtkNew<vtkPNGReader> reader;
+  reader->SetFileName((out / "axial.png").string().c_str());
+  reader->Update();
+  vtkImageData* png = reader->GetOutput();
+  int dims[3];
+  png->GetDimensions(dims);
+  const int H = nii.geometry.size[1] * 2;
+  ASSERT_EQ(dims[1], H + 6 + 22 * int(ids.size()));
+  const LabelTable table = readLabelTable(out / "labels.txt");
+  for (std::size_t r = 0; r < ids.size(); ++r)
+  {
+    const int yTop = H + 6 + 22 * int(r) + 11, x = 18; // the swatch's middle, from the top
+    const int y = dims[1] - 1 - yTop;                  // VTK's rows run bottom-up
+    const auto* e = table.find(LabelValue(ids[r]));
+    ASSERT_NE(e, nullptr) << ids[r];
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_EQ(int(png->GetScalarComponentAsDouble(x, y, 0, k)), e->rgb[std::size_t(k)]) << ids[r] << " " << k;
+    }
+  }
 }
 
 TEST(Voxelize, DebyeMaterialsForGprMaxReproduceThePublishedValues)
