@@ -1,5 +1,6 @@
 #include "DataLoader.h"
 
+#include "CsvLine.h"
 #include "FileFormat.h"
 #include "IOError.h"
 #include "ImageIO.h"
@@ -440,29 +441,6 @@ bool isVoxelFolder(const fs::path& dir)
   }
 }
 
-/// One line of a CSV file: fields split at commas outside double quotes, quotes removed.
-std::vector<std::string> csvFields(const std::string& line)
-{
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (char c : line)
-  {
-    if (c == '"')
-    {
-      quoted = !quoted;
-    }
-    else if (c == ',' && !quoted)
-    {
-      out.emplace_back();
-    }
-    else if (c != '\r')
-    {
-      out.back() += c;
-    }
-  }
-  return out;
-}
-
 /// The tissue properties of a voxel model's tissues.csv, as the status bar shows them per label.
 std::map<LabelValue, std::string> voxelTissueDetails(const fs::path& csv, double frequency)
 {
@@ -472,7 +450,7 @@ std::map<LabelValue, std::string> voxelTissueDetails(const fs::path& csv, double
   {
     throw IOError(csv, "is empty");
   }
-  const std::vector<std::string> header = csvFields(line);
+  const std::vector<std::string> header = splitCsvLine(line);
   auto column = [&](const char* name)
   {
     const auto it = std::find(header.begin(), header.end(), name);
@@ -496,7 +474,7 @@ std::map<LabelValue, std::string> voxelTissueDetails(const fs::path& csv, double
     {
       continue;
     }
-    const std::vector<std::string> v = csvFields(line);
+    const std::vector<std::string> v = splitCsvLine(line);
     try
     {
       if (v.size() < header.size())

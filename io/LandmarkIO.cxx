@@ -1,5 +1,6 @@
 #include "LandmarkIO.h"
 
+#include "CsvLine.h"
 #include "AtomicFile.h"
 #include "FileFormat.h"
 #include "IOError.h"
@@ -127,27 +128,7 @@ LandmarkSet readMrkJson(const std::filesystem::path& path)
 
 std::vector<std::string> splitCsv(const std::string& line)
 {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (char c : line)
-  {
-    if (c == '"')
-    {
-      quoted = !quoted;
-    }
-    else if (c == ',' && !quoted)
-    {
-      out.push_back(cur);
-      cur.clear();
-    }
-    else
-    {
-      cur.push_back(c);
-    }
-  }
-  out.push_back(cur);
-  return out;
+  return splitCsvLine(line);
 }
 
 LandmarkSet readFcsv(const std::filesystem::path& path)

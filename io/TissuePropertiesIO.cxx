@@ -1,5 +1,6 @@
 #include "TissuePropertiesIO.h"
 
+#include "CsvLine.h"
 #include "EmbeddedResources.h"
 #include "IOError.h"
 
@@ -14,9 +15,7 @@ namespace
 std::vector<std::string> splitCsv(const std::string& line)
 {
   std::vector<std::string> out;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, ','))
+  for (const std::string& cell : splitCsvLine(line))
   {
     const auto b = cell.find_first_not_of(" \t\r");
     const auto e = cell.find_last_not_of(" \t\r");

@@ -265,7 +265,6 @@ public:
       bones.push_back(std::move(b));
     }
   }
-  bool empty() const { return bones.empty(); }
 
   /// For each point moved by `motion`: its smallest signed distance to a bone where that is less
   /// than its `reach`, else a lower bound of it that is at least the reach (the distance to the
@@ -532,7 +531,6 @@ void PostureSimulator::State::setup()
   {
     const int frames = std::max(2, int(std::lround(o.motionSeconds / 0.04)) + 1);
     double angle = o.angleDegrees;
-    report.requestedAngleDegrees = angle;
     if (o.keepClearOfSkeleton && !model.skeleton.empty() && angle != 0)
     {
       // The largest turn up to the angle asked that keeps the uterus out of every bone, to a

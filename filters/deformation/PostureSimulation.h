@@ -126,7 +126,6 @@ struct PostureReport
   std::size_t farPointsMoved = 0; ///< body points beyond fixedBeyond that moved (0)
   std::size_t invertedCells = 0;
   double ufuRotationDegrees = 0; ///< the angle of the UFU's final motion
-  double requestedAngleDegrees = 0; ///< the angle asked for (keepClearOfSkeleton may turn less)
   /// The uterus (the outer tissue) inside a bone, at rest and in the end: the posture turns the
   /// unit but not the skeleton, so a unit low in the pelvis may swing into it (a warning).
   std::vector<BoneOverlap> boneOverlapBefore, boneOverlapAfter;

@@ -73,6 +73,13 @@ TriangleMesh marchingCubes(const LabelMap& labels, LabelValue label)
   return indexToWorld(toTriangleMesh(fe->GetOutput()), labels.geometry);
 }
 
+TriangleMesh discreteFlyingEdges(const LabelMap& labels, LabelValue label)
+{
+  auto fe = maskContour<vtkDiscreteFlyingEdges3D>(labels, label, 1.0);
+  fe->Update();
+  return indexToWorld(toTriangleMesh(fe->GetOutput()), labels.geometry);
+}
+
 TriangleMesh slicerChain(const LabelMap& labels, LabelValue label)
 {
   // As vtkBinaryLabelmapToClosedSurfaceConversionRule: discrete flying edges on the padded

@@ -1,5 +1,6 @@
 // The baselines of the reconstruction: surfaces of a label's voxels, without MLS.
 //   marchingCubes  flying edges of the label's binary mask (the staircase);
+//   discreteFlyingEdges  discrete flying edges of the label, unsmoothed;
 //   slicerChain    3D Slicer's closed-surface rule
 //   (vtkBinaryLabelmapToClosedSurfaceConversionRule):
 //                  discrete flying edges in index space, windowed-sinc smoothing, then to world.
@@ -14,6 +15,9 @@ namespace gravida
 {
 
 TriangleMesh marchingCubes(const LabelMap& labels, LabelValue label);
+/// The raw discrete flying-edges surface (the first step of Slicer's chain, unsmoothed): a
+/// reference surface of the voxels themselves, between the label's voxel faces' corners.
+TriangleMesh discreteFlyingEdges(const LabelMap& labels, LabelValue label);
 TriangleMesh slicerChain(const LabelMap& labels, LabelValue label);
 
 } // namespace gravida

@@ -31,9 +31,9 @@
 #include "TriangleMeshDistance.h"
 #include "TissueReconstruction.h"
 #include "UteroFetalPhantom.h"
+#include "VoxelSurfaces.h"
 #include "VtkMeshConversion.h"
 
-#include <vtkDiscreteFlyingEdges3D.h>
 #include <vtkImageData.h>
 #include <vtkImplicitPolyDataDistance.h>
 #include <vtkSMPTools.h>
@@ -233,38 +233,6 @@ void addNoise(LabelMap& m, const std::vector<LabelValue>& tissues, unsigned seed
       }
     }
   }
-}
-
-// The raw discrete flying-edges surface of one label (no smoothing): the staircase through the
-// midpoints of the voxel edges, in world millimetres. A reference with the opposite bias to
-// Slicer's smoothed chain (which shrinks convex parts).
-TriangleMesh discreteFlyingEdges(const LabelMap& labels, LabelValue label)
-{
-  const auto& n = labels.geometry.size;
-  vtkNew<vtkImageData> image;
-  image->SetDimensions(n[0] + 2, n[1] + 2, n[2] + 2);
-  image->SetOrigin(-1, -1, -1);
-  image->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
-  auto* v = static_cast<unsigned char*>(image->GetScalarPointer());
-  std::fill(v, v + static_cast<std::size_t>(n[0] + 2) * (n[1] + 2) * (n[2] + 2), 0);
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i)
-        v[(i + 1) + static_cast<std::size_t>(n[0] + 2) * ((j + 1) + static_cast<std::size_t>(n[1] + 2) * (k + 1))] =
-          labels.at(i, j, k) == label ? 1 : 0;
-  vtkNew<vtkDiscreteFlyingEdges3D> fe;
-  fe->SetInputData(image);
-  fe->SetValue(0, 1);
-  fe->ComputeNormalsOff();
-  fe->ComputeGradientsOff();
-  fe->ComputeScalarsOff();
-  fe->Update();
-  TriangleMesh m = toTriangleMesh(fe->GetOutput());
-  for (auto& p : m.points)
-    p = labels.geometry.indexToWorld(p);
-  if (computeMeshProperties(m).signedVolume < 0)
-    flipOrientation(m);
-  return m;
 }
 
 // Symmetric mean and 95th percentile of the distances between two meshes (every vertex of each
