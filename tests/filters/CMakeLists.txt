@@ -4,7 +4,7 @@ gravida_add_gtest(gravida_filters_tests
     MeshPlaneCutTest.cxx PlaneResamplingTest.cxx VertexClusteringTest.cxx
     reconstruction/PoissonSurfaceTest.cxx reconstruction/vtkGravidaTissueReconstructionTest.cxx
     reconstruction/BoundaryDistanceTest.cxx reconstruction/SliceSubsamplingTest.cxx
-    reconstruction/MeshSelfIntersectionTest.cxx
+    reconstruction/MeshSelfIntersectionTest.cxx reconstruction/ReconstructionStagesTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_filters_tests MODULES ${VTK_LIBRARIES})
 
