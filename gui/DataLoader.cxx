@@ -566,9 +566,9 @@ LabelTable labelTableFor(const fs::path& labelFile,
   {
     table = embedded;
   }
-  else if (fs::exists(labelFile.parent_path() / "labels.txt", ec))
+  else if (const auto beside = labelTableBeside(labelFile))
   {
-    table = readLabelTable(labelFile.parent_path() / "labels.txt");
+    table = readLabelTable(*beside);
   }
   // Values the table does not name: a name and a colour of their own (golden-angle hues).
   for (const auto& [value, count] : labelHistogram(labels))

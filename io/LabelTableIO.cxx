@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <vector>
 #include <sstream>
 
 namespace gravida
@@ -127,9 +128,9 @@ LabelTable parseLabelTable(std::istream& in, const std::string& source)
       {
         tokens.push_back(t);
       }
-      if (tokens.size() != 6 && tokens.size() != 5)
+      if (tokens.size() != 6 && tokens.size() != 5 && tokens.size() != 2)
       {
-        syntaxError(source, lineNo, "expected 'index name R G B A' (6 fields), found " +
+        syntaxError(source, lineNo, "expected 'index name R G B A' (6 fields) or 'index name', found " +
             std::to_string(tokens.size()) + " fields");
       }
       e.value = parseValue(source, lineNo, tokens[0]);
@@ -141,11 +142,26 @@ LabelTable parseLabelTable(std::istream& in, const std::string& source)
           c = ' ';
         }
       }
-      for (int c = 0; c < 3; ++c)
+      if (tokens.size() == 2)
       {
-        e.rgb[c] = parseChannel(source, lineNo, tokens[2 + c], "colour component");
+        // FSL / MRIcron atlas names ("value<TAB>name", no colour): golden-angle hues.
+        const double h = std::fmod(e.value * 137.508, 360.0) / 60.0;
+        const double x = 1 - std::abs(std::fmod(h, 2.0) - 1);
+        const double rgb[6][3] = { { 1, x, 0 }, { x, 1, 0 }, { 0, 1, x }, { 0, x, 1 }, { x, 0, 1 }, { 1, 0, x } };
+        for (int c = 0; c < 3; ++c)
+        {
+          e.rgb[c] = int(std::lround(55 + 200 * rgb[std::min(5, int(h))][c]));
+        }
+        e.alpha = 1.0;
       }
-      e.alpha = tokens.size() == 6 ? parseChannel(source, lineNo, tokens[5], "opacity") / 255.0 : 1.0;
+      else
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          e.rgb[c] = parseChannel(source, lineNo, tokens[2 + c], "colour component");
+        }
+        e.alpha = tokens.size() == 6 ? parseChannel(source, lineNo, tokens[5], "opacity") / 255.0 : 1.0;
+      }
     }
     if (table.find(e.value))
     {
@@ -158,6 +174,27 @@ LabelTable parseLabelTable(std::istream& in, const std::string& source)
     throw IOError(source, "holds no labels");
   }
   return table;
+}
+
+std::optional<std::filesystem::path> labelTableBeside(const std::filesystem::path& image)
+{
+  std::error_code ec;
+  const auto dir = image.parent_path();
+  std::string name = image.filename().string();
+  std::vector<std::filesystem::path> candidates{ dir / "labels.txt", dir / (name + ".txt") };
+  if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0)
+  {
+    name.resize(name.size() - 3);
+    candidates.push_back(dir / (name + ".txt")); // atlas.nii.gz: atlas.nii.txt
+  }
+  for (const auto& c : candidates)
+  {
+    if (c != image && std::filesystem::is_regular_file(c, ec))
+    {
+      return c;
+    }
+  }
+  return std::nullopt;
 }
 
 LabelTable readLabelTable(const std::filesystem::path& path)

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string>
 
 namespace gravida
@@ -16,8 +17,13 @@ enum class LabelTableFormat
   Slicer
 };
 
-/// Reads either format (told apart by the quoted names of ITK-SNAP). Syntax errors name the line.
+/// Reads either format (told apart by the quoted names of ITK-SNAP), or an FSL / MRIcron atlas's
+/// names ("value name" a line, colours generated). Syntax errors name the line.
 LabelTable readLabelTable(const std::filesystem::path& path);
+
+/// The label table that goes with a label map file: labels.txt in its folder, else FILE.txt,
+/// or FILE.nii.txt for FILE.nii.gz (MRIcron's atlases); none when there is none.
+std::optional<std::filesystem::path> labelTableBeside(const std::filesystem::path& labelMap);
 
 /// Parses text; `source` names it in errors.
 LabelTable parseLabelTable(std::istream& in, const std::string& source);

@@ -41,9 +41,9 @@ void runReconstructJob(const ReconstructJob& job,
   {
     table = embedded;
   }
-  else if (std::filesystem::exists(job.labels.parent_path() / "labels.txt"))
+  else if (const auto beside = labelTableBeside(job.labels))
   {
-    table = readLabelTable(job.labels.parent_path() / "labels.txt");
+    table = readLabelTable(*beside);
   }
   if (job.format != "vtp" && job.format != "stl" && job.format != "ply" && job.format != "obj")
   {

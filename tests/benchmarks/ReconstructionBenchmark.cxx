@@ -23,6 +23,7 @@
 #include "ImageIO.h"
 #include "ImplicitSurfaceMesher.h"
 #include "LabelHistogram.h"
+#include "LabelTableIO.h"
 #include "MeshSelfIntersection.h"
 #include "MlsSurface.h"
 #include "PhantomImaging.h"
@@ -250,28 +251,17 @@ std::pair<double, double> symmetricDistance(const TriangleMesh& a, vtkPolyData* 
   return { sum / all.size(), all[static_cast<std::size_t>(0.95 * (all.size() - 1))] };
 }
 
-// Label names of an FSL-style "value<TAB>name" file beside the atlas (FILE.txt or FILE minus
-// .nii.gz plus .nii.txt), when there is one.
+// Label names of the table beside the atlas (MRIcron's FILE.nii.txt), when there is one.
 std::map<int, std::string> atlasNames(const std::string& atlas)
 {
   std::map<int, std::string> names;
-  std::string base = atlas;
-  if (base.size() > 3 && base.substr(base.size() - 3) == ".gz")
-    base = base.substr(0, base.size() - 3);
-  for (const std::string& path : { base + ".txt", atlas + ".txt" })
+  if (const auto beside = labelTableBeside(atlas))
   {
-    std::ifstream in(path);
-    std::string line;
-    while (std::getline(in, line))
+    const LabelTable table = readLabelTable(*beside);
+    for (const auto& e : table.entries())
     {
-      std::istringstream ls(line);
-      int v;
-      std::string name;
-      if (ls >> v >> name)
-        names[v] = name.substr(0, 28);
+      names[e.value] = e.name.substr(0, 28);
     }
-    if (!names.empty())
-      break;
   }
   return names;
 }

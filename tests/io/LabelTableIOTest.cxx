@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 using namespace gravida;
 namespace fs = std::filesystem;
@@ -57,4 +58,32 @@ TEST(LabelTableIO, DefaultTableNamesTheSeedTissues)
   }
   EXPECT_EQ(t.entries().size(), std::size(expected) + 1); // + "Clear Label"
   EXPECT_EQ(t.findByName("Amniotic_Fluid")->value, 4);
+}
+
+TEST(LabelTableIO, MricronAtlasNamesBesideTheAtlasAreItsTable)
+{
+  // The real JHU white-matter atlas of Debian's mricron-data: JHU-WhiteMatter-labels-1mm.nii.gz
+  // with its names in JHU-WhiteMatter-labels-1mm.nii.txt ("value<TAB>name", CR LF).
+  const std::filesystem::path atlas = "/usr/share/mricron/templates/JHU-WhiteMatter-labels-1mm.nii.gz";
+  if (!std::filesystem::exists(atlas))
+  {
+    GTEST_SKIP() << atlas << " is missing (Debian's mricron-data)";
+  }
+  const auto beside = labelTableBeside(atlas);
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_EQ(beside->filename(), "JHU-WhiteMatter-labels-1mm.nii.txt");
+  const LabelTable t = readLabelTable(*beside);
+  EXPECT_EQ(t.nameOf(3), "Genu of corpus callosum");
+  EXPECT_EQ(t.nameOf(48), "Tapetum L");
+  EXPECT_EQ(t.entries().size(), 49u); // 0 (unclassified) and the 48 tracts
+  EXPECT_NE(t.find(3)->rgb, t.find(4)->rgb);
+  // A table written beside a map as labels.txt comes first; none beside: none.
+  const std::filesystem::path dir = gravida::testing::scratchPath("labeltable", "beside");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "map.nii.gz") << "x";
+  EXPECT_FALSE(labelTableBeside(dir / "map.nii.gz").has_value());
+  std::ofstream(dir / "map.nii.txt") << "1\tone\n";
+  EXPECT_EQ(labelTableBeside(dir / "map.nii.gz")->filename(), "map.nii.txt");
+  writeLabelTable(dir / "labels.txt", defaultLabelTable());
+  EXPECT_EQ(labelTableBeside(dir / "map.nii.gz")->filename(), "labels.txt");
 }
