@@ -352,9 +352,9 @@ void planReconstructFolder(LoadPlan& plan, const fs::path& dir)
   if (!input.empty() && fs::exists(input, ec))
   {
     plan.add([input, group] { return labelObject(input, group, "labels"); });
-    if (fs::exists(input.parent_path() / "labels.txt", ec))
+    if (const auto beside = labelTableBeside(input))
     {
-      table = std::make_shared<LabelTable>(readLabelTable(input.parent_path() / "labels.txt"));
+      table = std::make_shared<LabelTable>(readLabelTable(*beside));
     }
     const fs::path image = input.parent_path() / "image.nii.gz";
     if (fs::exists(image, ec) && image != input)
