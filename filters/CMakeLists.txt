@@ -39,6 +39,7 @@ add_library(gravida_filters
   registration/BodyFrameDetection.cxx
   deformation/BvhMotion.cxx
   registration/UfuEmbedding.cxx
+  registration/UterusHosting.cxx
   deformation/CollisionModel.cxx
   deformation/CorotationalHexahedronFem.cxx
   deformation/HexahedronElement.cxx

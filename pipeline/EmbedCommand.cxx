@@ -68,16 +68,11 @@ std::vector<NamedMesh> readUfuMeshes(const std::filesystem::path& folder,
   for (const auto& file : files)
   {
     const std::string name = tissueNameForFileStem(file.stem().string());
-    if (isMaternalTissue(name))
-    {
-      notes.push_back(
-        "left out " + file.filename().string() + ": a maternal tissue, not part of the UFU");
-      continue;
-    }
     out.push_back({ name, readMesh(file) });
     fileOf[name] = file;
   }
-  if (out.empty())
+  if (std::all_of(
+        out.begin(), out.end(), [](const NamedMesh& m) { return isMaternalTissue(m.name); }))
   {
     throw IOError(folder, "holds only maternal tissues, no utero-fetal unit");
   }
@@ -201,6 +196,11 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
   UfuEmbeddingOptions options;
   options.similarity = job.similarity;
   options.strict = job.strict;
+  options.inclinationDegrees = job.inclination;
+  options.hosting = job.deform == "always" ? HostingMode::Always
+                    : job.deform == "never" ? HostingMode::Never
+                                            : HostingMode::Auto;
+  options.defaultWall = job.defaultWall;
   EmbeddingReport report;
   WomanModel model;
   try
@@ -293,6 +293,60 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
   doc["representations"] = {
     { "ufu", ufuJson }, { "body", bodyRep }, { "skeleton", skeletonJson }
   };
+  const HostingFigures& hf = report.hosting;
+  const UterusHostingReport& hl = hf.lattice;
+  auto foldJson = [](const FoldFigures& f)
+  {
+    return nlohmann::json{ { "largest_dihedral_change_degrees", f.largestDihedralChange },
+      { "sharpest_fold_before_degrees", f.sharpestBefore },
+      { "sharpest_fold_after_degrees", f.sharpestAfter },
+      { "largest_edge_stretch", f.largestStretch },
+      { "largest_edge_compression", f.largestCompression } };
+  };
+  nlohmann::json deformation = { { "mode", hf.mode },
+    { "reason", hf.reason },
+    { "asked", job.deform },
+    { "lateral_misfit_mm", hf.misfit },
+    { "lateral_misfit_level_mm", hf.misfitLevel },
+    { "uterus_width_mm", hf.uterusWidth },
+    { "trunk_width_mm", hf.trunkWidth } };
+  if (hl.deformed || hf.mode != "none")
+  {
+    deformation["smoother"] = { { "method",
+                                  "bending energy of the skin's displacement, targets along rays "
+                                  "from the uterus (docs/embedding.md)" },
+      { "free_points", hl.freePoints },
+      { "fixed_points", hl.fixedPoints } };
+    deformation["iterations"] = hl.rounds;
+    deformation["converged"] = hl.converged;
+    deformation["last_round_change_mm"] = hl.lastRoundChange;
+    deformation["largest_displacement_mm"] = hl.maxDisplacement;
+    deformation["points_moved"] = hl.pointsMoved;
+    deformation["far_points_moved"] = hl.farPointsMoved;
+    deformation["bulk_skin_points"] = hl.bulkTargets;
+    deformation["wall_targets"] = hl.wallTargets;
+    if (hl.bulkTargets > 0)
+    {
+      deformation["bulk_skin_to_body_mm"] = { { "mean", hl.fitMean },
+        { "p95", hl.fitP95 },
+        { "max", hl.fitMax },
+        { "points", hl.fitPoints },
+        { "body_to_bulk_skin_p95", hl.bodyToBulkP95 } };
+    }
+    deformation["body"] = foldJson(hf.body);
+    deformation["abdominal_wall"] = foldJson(hf.abdominalWall);
+    deformation["self_intersecting_triangle_pairs"] = hf.selfIntersections;
+    deformation["seconds"] = hl.seconds;
+  }
+  doc["deformation"] = deformation;
+  doc["inclination"] = { { "degrees", report.inclinationDegrees },
+    { "from_landmarks_degrees", report.inclinationFromLandmarks },
+    { "asked", job.inclination ? nlohmann::json(*job.inclination) : nlohmann::json("landmarks") } };
+  doc["checks"]["abdominal_wall_mm"] = { { "skin_to_uterus_min", report.wall.skinMin },
+    { "skin_to_uterus_median", report.wall.skinMedian },
+    { "image_wall_min", report.wall.imageMin },
+    { "image_wall_median", report.wall.imageMedian },
+    { "anterior_uterus_points", report.wall.points } };
   doc["notes"] = notes;
 
   bool rendered = false;
@@ -327,6 +381,24 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
       << std::lround(100 * checks.pelvicRegionFraction)
       << " %, skeleton: " << (checks.clearOfSkeleton ? "clear" : "INTERSECTED") << " (clearance "
       << std::setprecision(3) << checks.skeletonClearance << " mm)\n";
+  if (hf.mode != "none")
+  {
+    log << "  deformed (" << hf.mode << "): largest displacement " << std::setprecision(3)
+        << hl.maxDisplacement << " mm, " << hl.rounds << " rounds";
+    if (hl.bulkTargets > 0)
+    {
+      log << ", bulk skin to body p95 " << std::setprecision(3) << hl.fitP95 << " mm";
+    }
+    log << "\n";
+  }
+  log << "  abdominal wall in front of the uterus: " << std::setprecision(3)
+      << report.wall.skinMin << " mm (median " << report.wall.skinMedian << ")";
+  if (report.wall.imageMin >= 0)
+  {
+    log << "; the image's " << std::setprecision(3) << report.wall.imageMin << " (median "
+        << report.wall.imageMedian << ")";
+  }
+  log << "\n";
   for (const auto& n : notes)
   {
     log << "  note: " << n << "\n";

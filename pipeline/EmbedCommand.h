@@ -1,6 +1,6 @@
 // `gravida embed`: places a utero-fetal unit (UFU) into a woman's body by the three landmarks of
-// the seeds (femoral head centres, L3/L4 disc), without deformation — the first-trimester models,
-// where the abdomen does not change yet. Checks that the unit lies inside the body and the pelvic
+// the seeds (femoral head centres, L3/L4 disc); a unit that does not fit (after about 14 weeks)
+// makes the body deform to host it (UterusHosting.h). Checks that the unit lies inside the body and the pelvic
 // region and does not cut the skeleton, and writes the placed meshes, their collision models, the
 // transform (ITK), a report and a picture.
 #pragma once
@@ -33,6 +33,9 @@ struct EmbedJob
   bool render = true;      ///< embed.png (needs an X display: xvfb-run)
   int renderSize = 600;
   bool strict = false; ///< a failed placement check is an error (nothing written)
+  std::optional<double> inclination; ///< degrees; empty: as the landmarks place the unit
+  std::string deform = "auto";       ///< auto, always or never (HostingMode)
+  double defaultWall = 15;           ///< mm, for a unit without maternal tissue
   std::filesystem::path outputFolder;
 };
 

@@ -107,7 +107,7 @@ int main(int argc, char** argv)
   bodyCmd
     ->add_option(
       "--stature", bj.parameters.stature, "Stature, mm (default 1670; other sizes scale with it)")
-    ->check(CLI::Range(1400.0, 2000.0));
+    ->check(CLI::Range(1000.0, 2000.0));
   bodyCmd
     ->add_option(
       "--bmi", bodyBmi, "Body mass index: widens or narrows the default girths (default 22)")
@@ -129,8 +129,8 @@ int main(int argc, char** argv)
 
   // embed
   auto* embed = app.add_subcommand("embed",
-    "Place a utero-fetal unit into a body by the three landmarks (first trimester: no "
-    "deformation)");
+    "Place a utero-fetal unit into a body by the three landmarks; the body is deformed to host a "
+    "uterus that does not fit (the maternal bulk's skin, or the uterus with --wall)");
   gravida::EmbedJob ej;
   std::string embedUfu, embedUfuLandmarks, embedBodyLandmarks, embedOut;
   bool embedNoRender = false;
@@ -150,8 +150,26 @@ int main(int argc, char** argv)
   embed
     ->add_option(
       "--stature", ej.bodyParameters.stature, "Stature of the built-in body, mm (default 1670)")
-    ->check(CLI::Range(1400.0, 2000.0));
+    ->check(CLI::Range(1000.0, 2000.0));
   embed->add_flag("--similarity", ej.similarity, "Scale the UFU as well (7 degrees of freedom)");
+  double embedInclination = 0;
+  auto* inclinationOption = embed
+    ->add_option("--inclination",
+      embedInclination,
+      "Degrees of the uterus's long axis from the body's vertical, fundus forward (default: as "
+      "the landmarks place it)")
+    ->check(CLI::Range(-60.0, 80.0));
+  std::string embedDeform = "auto";
+  embed
+    ->add_option("--deform",
+      embedDeform,
+      "Deform the body to host the uterus: auto (when it does not fit), always, never")
+    ->check(CLI::IsMember({ "auto", "always", "never" }));
+  embed
+    ->add_option("--wall",
+      ej.defaultWall,
+      "mm of abdominal wall given to a uterus without maternal tissue around it (default 15)")
+    ->check(CLI::Range(5.0, 60.0));
   embed->add_flag(
     "--strict", ej.strict, "A failed placement check is an error (nothing is written)");
   embed->add_flag("--no-render", embedNoRender, "Skip embed.png");
@@ -360,6 +378,9 @@ int main(int argc, char** argv)
         ej.bodyParameters = gravida::BodyParameters::forStature(ej.bodyParameters.stature);
       ej.render = !embedNoRender;
       ej.outputFolder = embedOut;
+      if (inclinationOption->count())
+        ej.inclination = embedInclination;
+      ej.deform = embedDeform;
       gravida::TerminalProgress bar(quiet);
       gravida::runEmbedJob(ej, std::cout, bar.callback("embed"));
     }

@@ -467,9 +467,9 @@ struct UteroFetalPhantom::Model
   // The placenta lies between the sac and the uterine wall: a layer outside the sac whose
   // thickness falls from T at the insertion to 0 at the rim, t(s) = T (1 - s^2 / R^2), s the arc
   // length from the insertion seen from the uterus centre (so it never wraps round a small sac).
-  double placentaLayer(const Vec& p) const
+  double placentaLayer(const Vec& p, bool cull = true) const
   {
-    if (!placentaBox.contains(p))
+    if (cull && !placentaBox.contains(p))
     {
       return 0.0;
     }
@@ -496,7 +496,8 @@ struct UteroFetalPhantom::Model
   }
   double abdomen(const Vec& p) const
   {
-    // Elliptic cylinder (first-order distance), joined smoothly with the uterus.
+    // Elliptic cylinder (first-order distance), joined smoothly with the uterus grown by 22 mm
+    // (the fetus's box leaves room for it: no cull inside, see extraPad).
     const Eigen::Vector2d q =
       (Eigen::Vector2d(p[0], p[1]) - abdomenCenter).cwiseQuotient(abdomenRadii);
     const double k0 = q.norm();
@@ -504,9 +505,12 @@ struct UteroFetalPhantom::Model
                         .cwiseQuotient(abdomenRadii.cwiseProduct(abdomenRadii))
                         .norm();
     const double cyl = k1 > 0 ? k0 * (k0 - 1) / k1 : -abdomenRadii.minCoeff();
+    // The placenta's layer unculled: its box's faces would cut steps into the skin 30 mm out,
+    // where the cull's jump from the layer to 0 shows.
     const Box3 belly = uterusBox.padded(60);
-    const double uterus =
-      belly.contains(p) ? cavity(p) - wall - endometrium - 22.0 : belly.distanceOutside(p) + 60.0;
+    const double uterus = belly.contains(p)
+                            ? sac(p) - placentaLayer(p, false) - wall - endometrium - 22.0
+                            : belly.distanceOutside(p) + 60.0;
     return smoothUnion(cyl, uterus, 50.0);
   }
   double bone(const Vec& p) const
@@ -706,6 +710,13 @@ UteroFetalPhantom::UteroFetalPhantom(const PhantomParameters& parameters,
   m.cavityBlend = 0.3 * (half + Vec::Constant(0.5 * bio.placentalThickness)).minCoeff();
   // ... and for the endometrium and wall, which are offsets of the cavity.
   fetus.extraPad = m.cavityBlend + m.cavityMargin + m.endometrium + m.wall + 2.0;
+  if (mri)
+  {
+    // ... and, with a mother, for her abdominal skin over the uterus (Model::abdomen): its 22 mm
+    // of maternal tissue and the blend with the trunk (up to 12.5 mm). A cull inside that reach
+    // jumps from the box's lower bound to the fetus's own value and cracks the skin.
+    fetus.extraPad += 22.0 + 12.5 + 3.0;
+  }
   fetus.updateBoxes();
   M->fetus = fetus;
   const double tp = bio.placentalThickness;
@@ -992,6 +1003,9 @@ ImageGeometry UteroFetalPhantom::acquisitionGeometry() const
     g.spacing = Eigen::Vector3d(1.0, 1.0, 4.0);
     fov.extend(m.boneBox);
     fov = fov.padded(25);
+    // The maternal abdomen's skin in front of the uterus lies about 35 mm beyond it (the wall,
+    // 22 mm of maternal tissue, the blend with the trunk): an abdominal MRI sees it.
+    fov.lo.y() -= 25;
   }
   else
   {

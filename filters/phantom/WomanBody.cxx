@@ -336,7 +336,7 @@ void BodyParameters::validate() const
                                   std::to_string(int(lo)) + "-" + std::to_string(int(hi)) + " mm");
     }
   };
-  check(stature, 1400, 2000, "stature");
+  check(stature, 1000, 2000, "stature");
   const double k = stature / ReferenceStature;
   check(underBust, 560 * k, 1300 * k, "under-bust");
   check(bust, 600 * k, 1500 * k, "bust");

@@ -3,12 +3,16 @@
 #include "PelvisSkeleton.h"
 #include "RigidBehaviour.h"
 #include "SceneComponent.h"
+#include "CollisionModel.h"
 #include "TriangleMeshDistance.h"
 #include "WomanBody.h"
 
 #include <vtkSMPTools.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -79,6 +83,167 @@ DistanceSummary signedDistances(const TriangleMeshDistance& surface, const std::
   return s;
 }
 
+/// Degrees of the principal axis of the points from the vertical (z), fundus forward (-y in LPS)
+/// positive, in the sagittal plane.
+double uterusInclination(const TriangleMesh& m)
+{
+  Vec c = Vec::Zero();
+  for (const auto& p : m.points)
+  {
+    c += p;
+  }
+  c /= double(std::max<std::size_t>(1, m.points.size()));
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : m.points)
+  {
+    cov += (p - c) * (p - c).transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  Vec a = es.eigenvectors().col(2);
+  if (a.z() < 0)
+  {
+    a = -a;
+  }
+  return std::atan2(-a.y(), a.z()) * 180 / M_PI;
+}
+
+/// The deformation step of embedUfu: decides whether the body must host the uterus, refuses a
+/// unit no body could host, deforms model.body (points moved, none added) and fills
+/// report.hosting. Returns the maternal bulk's skin (empty without maternal tissue).
+BulkSkin hostUterusInBody(WomanModel& model,
+  const UfuEmbeddingOptions& options,
+  const LandmarkSet& bodyLandmarks,
+  const TriangleMesh& outerTissue,
+  const std::vector<NamedMesh>& maternal,
+  EmbeddingReport& report,
+  const ProgressCallback& progress)
+{
+  HostingFigures& hf = report.hosting;
+  hf.mode = "none";
+  BulkSkin skin;
+  TriangleMesh uterus = outerTissue;
+  keepLargestComponent(uterus);
+  std::vector<const TriangleMesh*> bulkMeshes, others;
+  for (const auto& m : maternal)
+  {
+    (isMaternalBulkTissue(m.name) ? bulkMeshes : others).push_back(&m.mesh);
+  }
+  for (const auto& m : model.ufu)
+  {
+    others.push_back(&m.mesh);
+  }
+  if (!bulkMeshes.empty())
+  {
+    skin = extractBulkSkin(bulkMeshes, others);
+  }
+  if (options.hosting == HostingMode::Never)
+  {
+    hf.reason = "not asked (rigid placement only)";
+    return skin;
+  }
+  double depth = 1e300;
+  {
+    const TriangleMeshDistance bodyDistance(model.body);
+    depth = -signedDistances(bodyDistance, uterus.points).maxDistance;
+  }
+  hf.misfit = lateralMisfit(model.body,
+    uterus,
+    options.minimumWall,
+    options.widening,
+    &hf.misfitLevel,
+    &hf.uterusWidth,
+    &hf.trunkWidth);
+  auto mm = [](double v) { return std::to_string(int(std::lround(v))); };
+  if (hf.misfit > 0)
+  {
+    throw EmbeddingInputError(EmbeddingInputError::Part::Ufu,
+      "",
+      "is larger than the body can host: at height " + mm(hf.misfitLevel) + " mm its uterus is " +
+        mm(hf.uterusWidth) + " mm wide, and with " + mm(options.minimumWall) +
+        " mm of wall each side it needs " + mm(2 * hf.misfit) + " mm more than the " +
+        mm(hf.trunkWidth) + " mm trunk there can widen to (x" +
+        std::to_string(options.widening).substr(0, 4) + "): it does not fit by " +
+        mm(hf.misfit) + " mm each side (a larger body, --stature, or --similarity)");
+  }
+  if (options.hosting == HostingMode::Auto && depth >= options.minimumWall)
+  {
+    hf.reason = "the uterus fits: at least " + mm(depth) + " mm under the skin everywhere";
+    return skin;
+  }
+  const bool bulk = skin.points > 0;
+  hf.mode = bulk ? "maternal bulk" : "uterus with the default wall";
+  hf.reason = depth < options.minimumWall
+                ? "the uterus reaches " + mm(-depth) + " mm beyond the skin (less than " +
+                    mm(options.minimumWall) + " mm of wall in front of it)"
+                : "asked (--deform always)";
+  if (bulk)
+  {
+    report.notes.push_back("the body follows the maternal bulk's skin (" +
+                           std::to_string(skin.points) + " points in the field of view)");
+  }
+  else
+  {
+    report.notes.push_back(
+      "the segmentation has no maternal tissue: the body is deformed just enough to enclose the "
+      "uterus with " +
+      mm(options.defaultWall) + " mm of wall");
+  }
+  // The uterus grown by the wall: where the skin must at least reach.
+  const double wall = bulk ? options.minimumWall : options.defaultWall;
+  // Roles: head, neck and arms stay; the thighs follow the lattice without targets of their own
+  // (a body without regions: below the femoral heads).
+  std::vector<std::uint8_t> roles(model.body.points.size(), HostingTarget);
+  std::vector<std::uint8_t> navel;
+  if (model.bodyRegions.size() == model.body.points.size())
+  {
+    navel.resize(model.body.points.size());
+    for (std::size_t i = 0; i < roles.size(); ++i)
+    {
+      const auto r = BodyRegion(model.bodyRegions[i]);
+      roles[i] = r == BodyRegion::Head || r == BodyRegion::Neck || r == BodyRegion::Arms
+                   ? HostingExcluded
+                 : r == BodyRegion::Legs ? HostingFollow
+                                         : HostingTarget;
+      navel[i] = r == BodyRegion::AbdominalWall;
+    }
+  }
+  else
+  {
+    const double zf = 0.5 * (bodyLandmarks[0].position.z() + bodyLandmarks[1].position.z());
+    for (std::size_t i = 0; i < roles.size(); ++i)
+    {
+      roles[i] = model.body.points[i].z() < zf ? HostingFollow : HostingTarget;
+    }
+  }
+  const TriangleMesh before = model.body;
+  model.body.points = hostUterus(
+    before,
+    roles,
+    uterus,
+    bulk ? &skin : nullptr,
+    wall,
+    options.deformation,
+    &hf.lattice,
+    [&](double f, const std::string& step) { reportProgress(progress, 0.36 + 0.09 * f, step); });
+  hf.body = foldFigures(before, model.body.points);
+  if (!navel.empty())
+  {
+    hf.abdominalWall = foldFigures(before, model.body.points, &navel);
+  }
+  hf.selfIntersections = countSelfIntersections(model.body);
+  if (hf.selfIntersections > 0)
+  {
+    report.warnings.push_back("the deformed body crosses itself (" +
+                              std::to_string(hf.selfIntersections) + " pairs of triangles)");
+  }
+  if (bulk && hf.lattice.fitP95 > 3)
+  {
+    report.warnings.push_back("the body follows the maternal bulk's skin to " +
+                              std::to_string(hf.lattice.fitP95) + " mm (p95), more than 3 mm");
+  }
+  return skin;
+}
+
 RepresentationFigures figures(const SceneComponent& c,
   const CollisionModelReport& r,
   std::string behaviour)
@@ -102,6 +267,24 @@ EmbeddingInputError::EmbeddingInputError(Part part, std::string tissue, const st
   , Tissue(std::move(tissue))
   , Problem(problem)
 {
+}
+
+const char* toString(HostingMode m)
+{
+  switch (m)
+  {
+  case HostingMode::Always:
+    return "always";
+  case HostingMode::Never:
+    return "never";
+  default:
+    return "auto";
+  }
+}
+
+bool isMaternalBulkTissue(const std::string& name)
+{
+  return name == "maternal tissue" || name == "maternal body" || name == "subcutaneous fat";
 }
 
 bool isMaternalTissue(const std::string& name)
@@ -141,11 +324,28 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   // 1. The UFU (closed, outward) and both landmark sets.
   reportProgress(progress, 0.0, "checking the input");
   std::vector<NamedMesh>& ufu = model.ufu;
+  std::vector<NamedMesh> maternal; // the bulk (and maternal bone), for the deformation
   for (const auto& m : input.ufu)
   {
     if (isMaternalTissue(m.name))
     {
-      notes.push_back("left out " + m.name + ": a maternal tissue, not part of the UFU");
+      const MeshProperties p = computeMeshProperties(m.mesh);
+      if (p.closed && p.consistentlyOriented && options.hosting != HostingMode::Never)
+      {
+        maternal.push_back(m);
+        if (p.signedVolume < 0)
+        {
+          flipOrientation(maternal.back().mesh);
+        }
+        notes.push_back("left out " + m.name + " from the UFU: a maternal tissue" +
+                        (isMaternalBulkTissue(m.name) ? " (the maternal bulk the body follows)"
+                                                      : ""));
+      }
+      else
+      {
+        notes.push_back("left out " + m.name + ": a maternal tissue, not part of the UFU" +
+                        (p.closed ? "" : " (not closed: not used as the maternal bulk)"));
+      }
       continue;
     }
     const MeshProperties p = computeMeshProperties(m.mesh);
@@ -269,7 +469,37 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = reg.rotation;
   pose.translation() = reg.translation;
+  // The inclination: the uterus's long axis in the sagittal plane, from the body's vertical.
+  {
+    TriangleMesh placedOuter = ufu[outer].mesh;
+    keepLargestComponent(placedOuter);
+    transformMesh(placedOuter, Eigen::Affine3d(pose.matrix()));
+    report.inclinationFromLandmarks = uterusInclination(placedOuter);
+    report.inclinationDegrees = report.inclinationFromLandmarks;
+    if (options.inclinationDegrees)
+    {
+      const double delta = *options.inclinationDegrees - report.inclinationFromLandmarks;
+      const Vec right = bodyLandmarks[0].position, left = bodyLandmarks[1].position;
+      const Vec mid = 0.5 * (right + left);
+      Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+      turn.linear() = Eigen::AngleAxisd(delta * M_PI / 180, (left - right).normalized()).matrix();
+      turn.translation() = mid - turn.linear() * mid;
+      pose = turn * pose;
+      report.inclinationDegrees = *options.inclinationDegrees;
+      notes.push_back("the unit turned by " + std::to_string(delta) +
+                      " degrees about the femoral-head axis to an inclination of " +
+                      std::to_string(*options.inclinationDegrees) + " degrees (" +
+                      std::to_string(report.inclinationFromLandmarks) + " from the landmarks)");
+    }
+  }
   rigid->setPose(pose);
+  for (auto& m : maternal)
+  {
+    for (auto& p : m.mesh.points)
+    {
+      p = pose * (reg.scale * p);
+    }
+  }
   ufuComponent.update();
   for (std::size_t i = 0; i < ufu.size(); ++i)
   {
@@ -277,6 +507,9 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
       ufuComponent.visual.points.begin() + long(offsets[i + 1]),
       ufu[i].mesh.points.begin());
   }
+  // The body deformed to host the uterus (when it does not fit, or when asked).
+  const BulkSkin bulkSkin =
+    hostUterusInBody(model, options, bodyLandmarks, ufu[outer].mesh, maternal, report, progress);
   reportProgress(progress, 0.45, "collision model of the body");
   // The body: rigid for now, in the slot of the FFD lattice. Its collision model usually needs the
   // gap between the thighs closed (makeCollisionModel does that when the hull crosses itself).
@@ -360,6 +593,47 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
     checks.bones.push_back({ bone.name, clearance, ufuToBone.inside, boneToUfu.inside });
   }
   checks.clearOfSkeleton = boneHits == 0 && ufuHitsBone == 0;
+  // The abdominal wall in front of the uterus, on the skin and in the image.
+  {
+    const TriangleMeshDistance& normals = ufuOuterDistance;
+    std::vector<double> skinD, imageD;
+    std::unique_ptr<TriangleMeshDistance> imageSkin;
+    if (bulkSkin.points > 0)
+    {
+      imageSkin = std::make_unique<TriangleMeshDistance>(bulkSkin.skin);
+    }
+    for (std::size_t i = 0; i < outerMesh.points.size(); ++i)
+    {
+      if (normals.vertexNormals()[i].y() < -0.5) // facing forward (LPS: anterior is -y)
+      {
+        skinD.push_back(-bodyDistance.signedDistance(outerMesh.points[i]));
+        if (imageSkin)
+        {
+          imageD.push_back(imageSkin->closest(outerMesh.points[i]).distance);
+        }
+      }
+    }
+    auto minMedian = [](std::vector<double> v, double& mn, double& med)
+    {
+      if (v.empty())
+      {
+        return;
+      }
+      std::sort(v.begin(), v.end());
+      mn = v.front();
+      med = v[v.size() / 2];
+    };
+    WallFigures& wf = report.wall;
+    wf.points = skinD.size();
+    minMedian(skinD, wf.skinMin, wf.skinMedian);
+    minMedian(imageD, wf.imageMin, wf.imageMedian);
+    if (wf.points > 0 && wf.skinMin < options.minimumWall)
+    {
+      warnings.push_back("only " + std::to_string(wf.skinMin) +
+                         " mm of abdominal wall in front of the uterus (at least " +
+                         std::to_string(options.minimumWall) + " mm asked)");
+    }
+  }
   checks.skeletonClearance = boneClearance;
   if (!checks.insideBody)
   {
@@ -400,7 +674,9 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   model.landmarks = bodyLandmarks;
   // ITK's convention: the transform maps body (fixed) points to UFU (moving) points; 3D Slicer
   // moves the UFU meshes placed under it onto the body.
-  model.transform = reg.transform.inverse();
+  model.transform = (Eigen::Affine3d(pose.matrix()) *
+                     Eigen::Affine3d(Eigen::Scaling(reg.scale)))
+                      .inverse();
   report.ufu = figures(ufuComponent, ufuCollisionReport, "rigid (6 degrees of freedom)");
   report.body = figures(bodyComponent,
     bodyCollisionReport,

@@ -1,12 +1,16 @@
-// A first-trimester model: the utero-fetal unit (UFU) placed rigidly into a woman's body by the
-// three landmarks of the seeds (femoral head centres, L3/L4 disc; seed 000, section 3.2), without
-// deformation — at 8-14 weeks the abdomen does not change yet.
+// The utero-fetal unit (UFU) placed into a woman's body by the three landmarks of the seeds
+// (femoral head centres, L3/L4 disc; seed 000, section 3.2): rigidly at 8-14 weeks, when the
+// abdomen does not change yet; a unit that does not fit makes the body deform to host it
+// (UterusHosting.h, step 3b).
 //
 //   1. (optional) the body mesh's units and axes are detected and converted to LPS mm
 //      (BodyFrameDetection.h), its landmarks with it;
 //   2. the pelvis and lumbar skeleton is laid on the body's landmarks (PelvisSkeleton.h);
 //   3. the UFU's landmarks (moving) are registered onto the body's (fixed), rigid or similarity
 //      (LandmarkRegistration.h);
+//   3b. a uterus without minimumWall of body in front of it: the body follows the maternal bulk's
+//       skin (or encloses the uterus with defaultWall), or the unit is refused when it is wider
+//       than the trunk;
 //   4. the three representations (SceneComponent.h): the UFU is a rigid component whose rest pose
 //      is the imaging frame; the registration becomes its pose and its mappings move the visual
 //      meshes and the collision model (around its outermost tissue) together. The body gets a
@@ -27,6 +31,7 @@
 #include "BodyFrameDetection.h"
 #include "LandmarkRegistration.h"
 #include "Progress.h"
+#include "UterusHosting.h"
 #include "WomanModel.h"
 
 #include <cstdint>
@@ -60,9 +65,33 @@ struct UfuEmbeddingInput
   std::string bodyName;
 };
 
+/// When the body is deformed to host the uterus (UterusHosting.h).
+enum class HostingMode
+{
+  Auto,   ///< when the uterus lacks minimumWall of body in front of it anywhere
+  Always, ///< follow the maternal bulk (or enclose the uterus) even when the unit fits
+  Never   ///< rigid placement only (the first-trimester behaviour); a misfit is a warning
+};
+const char* toString(HostingMode m);
+
 struct UfuEmbeddingOptions
 {
   bool similarity = false;      ///< scale the UFU too (7 degrees of freedom)
+  /// Degrees of the uterus's long axis from the body's vertical, fundus forward positive, in the
+  /// sagittal plane; the unit is turned about the femoral-head axis to it. Empty: as the landmarks
+  /// place it (the imaging posture's inclination).
+  std::optional<double> inclinationDegrees;
+  HostingMode hosting = HostingMode::Auto;
+  /// mm of abdominal wall the checks ask for in front of the uterus (and that decides Auto).
+  double minimumWall = 5;
+  /// mm of wall the deformation gives a uterus without maternal tissue around it (the skin is
+  /// pushed out to the uterus grown by this much where it lies closer).
+  double defaultWall = 15;
+  /// How much wider than the body's trunk at a level a deformed belly may become: a unit whose
+  /// uterus (with minimumWall each side) is wider than widening x the trunk is refused. 1: the
+  /// belly grows forward, the flanks hardly widen (docs/embedding.md).
+  double widening = 1.0;
+  UterusHostingOptions deformation;
   bool strict = false;          ///< a failed check throws instead of being a warning
   double skeletonSpacing = 1.5; ///< grid step of the bone meshes (mm, canonical frame)
   double poorFitRms = 10;       ///< mm: an RMS above this is a warning
@@ -98,8 +127,35 @@ struct RepresentationFigures
   std::string behaviour;
 };
 
+/// The deformation that hosts the uterus and what it did to the body.
+struct HostingFigures
+{
+  std::string mode;          ///< "none", "maternal bulk" or "uterus with the default wall"
+  std::string reason;        ///< why it ran (or why not)
+  UterusHostingReport lattice;
+  FoldFigures body;          ///< the whole body
+  FoldFigures abdominalWall; ///< the navel region (AbdominalWall points of the built-in body)
+  std::size_t selfIntersections = 0; ///< pairs of crossing triangles of the deformed body
+  double misfit = 0;         ///< mm (negative: room to spare), lateralMisfit
+  double misfitLevel = 0, uterusWidth = 0, trunkWidth = 0;
+};
+
+/// The abdominal wall in front of the uterus: the distance from the uterus's anterior vertices
+/// (outward normal forward) to the skin, and the same to the maternal bulk's skin (the wall the
+/// image shows), mm.
+struct WallFigures
+{
+  double skinMin = 0, skinMedian = 0;
+  double imageMin = -1, imageMedian = -1; ///< -1: no maternal tissue in the segmentation
+  std::size_t points = 0;
+};
+
 struct EmbeddingReport
 {
+  HostingFigures hosting;
+  WallFigures wall;
+  double inclinationDegrees = 0;       ///< of the uterus's long axis, as placed
+  double inclinationFromLandmarks = 0; ///< before --inclination
   LandmarkRegistrationResult registration; ///< UFU (moving) onto body (fixed)
   std::optional<BodyFrame> bodyFrame;      ///< when detectBodyFrame
   EmbeddingChecks checks;
@@ -149,5 +205,8 @@ void setBuiltInBody(UfuEmbeddingInput& input,
 
 /// The tissues that belong to the mother, not to the utero-fetal unit.
 bool isMaternalTissue(const std::string& name);
+/// Of those, the ones that make the maternal bulk the body follows (maternal tissue, maternal body,
+/// subcutaneous fat; not bone).
+bool isMaternalBulkTissue(const std::string& name);
 
 } // namespace gravida

@@ -30,7 +30,7 @@ vtk_module_autoinit(TARGETS gravida_body_tests MODULES ${VTK_LIBRARIES})
 
 # Paired-point registration: the kernel and its VTK class (about a second).
 gravida_add_gtest(gravida_registration_tests
-  SOURCES registration/LandmarkRegistrationTest.cxx
+  SOURCES registration/LandmarkRegistrationTest.cxx registration/UterusHostingTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_registration_tests MODULES ${VTK_LIBRARIES})
 

@@ -21,6 +21,17 @@ target_compile_definitions(gravida_embed_tests PRIVATE GRAVIDA_EXE="$<TARGET_FIL
 add_dependencies(gravida_embed_tests gravida)
 vtk_module_autoinit(TARGETS gravida_embed_tests MODULES ${VTK_LIBRARIES})
 
+# Second- and third-trimester embedding end to end: 20-, 32- and 38-week phantoms (a few minutes):
+# label slow.
+gravida_add_gtest(gravida_hosting_tests
+  SOURCES HostingTest.cxx
+  LIBS gravida_io gravida_filters nlohmann_json::nlohmann_json
+  LABEL slow
+  TIMEOUT 1200)
+target_compile_definitions(gravida_hosting_tests PRIVATE GRAVIDA_EXE="$<TARGET_FILE:gravida>")
+add_dependencies(gravida_hosting_tests gravida)
+vtk_module_autoinit(TARGETS gravida_hosting_tests MODULES ${VTK_LIBRARIES})
+
 # `gravida register` on small landmark files (well under a second a run): label unit.
 gravida_add_gtest(gravida_register_tests
   SOURCES RegisterCommandTest.cxx

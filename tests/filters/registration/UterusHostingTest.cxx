@@ -1,0 +1,228 @@
+// The deformation that makes a body host the uterus, on analytic shapes whose answer is known:
+// a ball of a body around a uterus ball that sticks out of it, with and without a maternal bulk
+// (a larger ball cut by a field of view), and the lateral misfit of a uterus wider than the body.
+#include "ImplicitSurfaceMesher.h"
+#include "MeshSelfIntersection.h"
+#include "TriangleMeshDistance.h"
+#include "UterusHosting.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace gravida;
+using Vec = Eigen::Vector3d;
+
+namespace
+{
+TriangleMesh ball(const Vec& c, double r, double spacing = 3.0)
+{
+  ImplicitMeshOptions o;
+  o.spacing = spacing;
+  return meshImplicitFunction([&](const Vec& p) { return (p - c).norm() - r; },
+    Box3{ c - Vec::Constant(r + 2 * spacing), c + Vec::Constant(r + 2 * spacing) },
+    o);
+}
+
+/// A ball cut by a box: max of the ball and the box (a reconstruction's cap at the image's edge).
+TriangleMesh cutBall(const Vec& c, double r, const Box3& view)
+{
+  ImplicitMeshOptions o;
+  o.spacing = 3.0;
+  auto f = [&](const Vec& p)
+  {
+    const double box = std::max((view.lo - p).maxCoeff(), (p - view.hi).maxCoeff());
+    return std::max((p - c).norm() - r, box);
+  };
+  return meshImplicitFunction(f, Box3{ c - Vec::Constant(r + 6), c + Vec::Constant(r + 6) }, o);
+}
+
+double largestMove(const TriangleMesh& before, const std::vector<Vec>& after)
+{
+  double m = 0;
+  for (std::size_t i = 0; i < after.size(); ++i)
+  {
+    m = std::max(m, (after[i] - before.points[i]).norm());
+  }
+  return m;
+}
+} // namespace
+
+// The uterus (r 60 at 80 mm in front of the body's centre) sticks 40 mm out of a body ball (r 100):
+// without a bulk the skin must be pushed out to the uterus grown by the wall, the far side of the
+// body must stay, and the body keeps its points.
+TEST(UterusHosting, EnclosesTheUterusWithTheWallAndLeavesTheFarSideAlone)
+{
+  const TriangleMesh body = ball(Vec::Zero(), 100);
+  const TriangleMesh uterus = ball(Vec(0, -80, 0), 60, 2.0);
+  UterusHostingOptions o;
+  o.fixedBeyond = 150; // the far side of the body (more than 150 mm from the uterus) stays
+  o.spineDepth = 30;
+  UterusHostingReport report;
+  const double wall = 10;
+  const auto moved = hostUterus(body, {}, uterus, nullptr, wall, o, &report);
+  ASSERT_EQ(moved.size(), body.points.size());
+  EXPECT_TRUE(report.deformed);
+  EXPECT_GT(report.wallTargets, 0u);
+
+  TriangleMesh deformed = body;
+  deformed.points = moved;
+  const TriangleMeshDistance skin(deformed);
+  // Every uterus point inside the deformed body, with (nearly) the wall in front of it.
+  double shallowest = 1e300;
+  for (const auto& p : uterus.points)
+  {
+    shallowest = std::min(shallowest, -skin.signedDistance(p));
+  }
+  // The targets are soft (dataWeight against the bending): within 2.5 mm of the wall.
+  EXPECT_GT(shallowest, wall - 2.5);
+  // Nothing farther than fixedBeyond from the uterus moved.
+  const TriangleMeshDistance u(uterus);
+  for (std::size_t i = 0; i < body.points.size(); ++i)
+  {
+    if (u.closest(body.points[i]).distance > o.fixedBeyond)
+    {
+      ASSERT_EQ(moved[i], body.points[i]) << "point " << i;
+    }
+  }
+  EXPECT_EQ(report.farPointsMoved, 0u);
+  // Still a body: no triangle crosses another (CGAL), the bend at the rim of the pushed skin stays
+  // a bend.
+  const SelfIntersectionReport crossings = selfIntersections(deformed);
+  EXPECT_TRUE(crossings.checked);
+  EXPECT_EQ(crossings.pairs, 0u);
+  const FoldFigures folds = foldFigures(body, moved);
+  EXPECT_LT(folds.sharpestAfter, 120.0);
+}
+
+// A unit that already lies deep enough gives no target and no motion.
+TEST(UterusHosting, AUterusThatFitsMovesNothing)
+{
+  const TriangleMesh body = ball(Vec::Zero(), 100);
+  const TriangleMesh uterus = ball(Vec(0, -20, 0), 40, 2.0);
+  UterusHostingReport report;
+  const auto moved = hostUterus(body, {}, uterus, nullptr, 15, {}, &report);
+  EXPECT_FALSE(report.deformed);
+  EXPECT_EQ(largestMove(body, moved), 0.0);
+}
+
+// With a maternal bulk (a ball of r 130 about the same centre, cut by a field of view that holds
+// its front half), the body (r 100) must follow the bulk's skin inside the view, both ways: the
+// deformed skin lies on the r 130 sphere there, and the bulk's caps on the view's faces are not
+// skin.
+TEST(UterusHosting, FollowsTheMaternalBulkInsideTheFieldOfView)
+{
+  const TriangleMesh body = ball(Vec::Zero(), 100);
+  const TriangleMesh uterus = ball(Vec(0, -40, 0), 50, 2.0);
+  const Box3 view{ Vec(-200, -200, -90), Vec(200, 10, 90) };
+  const TriangleMesh bulkMesh = cutBall(Vec::Zero(), 130, view);
+  const BulkSkin bulk = extractBulkSkin({ &bulkMesh }, { &uterus });
+  ASSERT_GT(bulk.points, 100u);
+  // Cut: the back (hi y) and the top and bottom (z); the front and sides only touch the ball.
+  EXPECT_TRUE(bulk.cut[4]);
+  EXPECT_TRUE(bulk.cut[2]);
+  EXPECT_TRUE(bulk.cut[5]);
+  EXPECT_FALSE(bulk.cut[1]);
+  EXPECT_FALSE(bulk.cut[0]);
+  for (const auto& p : bulk.skin.points)
+  {
+    ASSERT_NEAR(p.norm(), 130, 1.0) << "a skin point off the sphere (a cap taken for skin)";
+  }
+  UterusHostingOptions o;
+  o.spineDepth = 30;
+  o.fixedBeyond = 400;
+  o.aboveFundus = 200;
+  UterusHostingReport report;
+  const auto moved = hostUterus(body, {}, uterus, &bulk, 5, o, &report);
+  EXPECT_TRUE(report.deformed);
+  EXPECT_GT(report.bulkTargets, 100u);
+  EXPECT_GT(report.fitPoints, 100u);
+  EXPECT_LT(report.fitP95, 3.0) << "mean " << report.fitMean << " max " << report.fitMax;
+  // Independent check: body points well inside the view sit on the r 130 sphere.
+  std::vector<double> err;
+  for (std::size_t i = 0; i < moved.size(); ++i)
+  {
+    const Vec& p = body.points[i];
+    if (p.y() < -60 && std::abs(p.z()) < 40)
+    {
+      err.push_back(std::abs(moved[i].norm() - 130));
+    }
+  }
+  ASSERT_FALSE(err.empty());
+  std::sort(err.begin(), err.end());
+  EXPECT_LT(err[err.size() * 95 / 100], 3.0);
+  // Points behind the view (the back) moved less than the front (30 mm).
+  double back = 0;
+  for (std::size_t i = 0; i < moved.size(); ++i)
+  {
+    if (body.points[i].y() > 80)
+    {
+      back = std::max(back, (moved[i] - body.points[i]).norm());
+    }
+  }
+  EXPECT_LT(back, 30.0 * 0.6);
+  TriangleMesh deformed = body;
+  deformed.points = moved;
+  EXPECT_EQ(selfIntersections(deformed).pairs, 0u);
+}
+
+// Head, neck and arms (HostingExcluded) never move, whatever the targets.
+TEST(UterusHosting, ExcludedPointsStay)
+{
+  const TriangleMesh body = ball(Vec::Zero(), 100);
+  const TriangleMesh uterus = ball(Vec(0, -80, 0), 60, 2.0);
+  std::vector<std::uint8_t> roles(body.points.size(), HostingTarget);
+  for (std::size_t i = 0; i < roles.size(); ++i)
+  {
+    if (body.points[i].z() > 50)
+    {
+      roles[i] = HostingExcluded;
+    }
+  }
+  UterusHostingOptions o;
+  o.spineDepth = 30;
+  const auto moved = hostUterus(body, roles, uterus, nullptr, 10, o);
+  for (std::size_t i = 0; i < roles.size(); ++i)
+  {
+    if (roles[i] == HostingExcluded)
+    {
+      ASSERT_EQ(moved[i], body.points[i]);
+    }
+  }
+}
+
+// A uterus 300 mm wide in a body 200 mm wide: the misfit says by how much, at which level; a
+// uterus 100 mm wide fits.
+TEST(UterusHosting, LateralMisfitOfAUterusWiderThanTheTrunk)
+{
+  ImplicitMeshOptions mo;
+  mo.spacing = 4;
+  // A trunk: an elliptic cylinder 200 mm wide (x), 160 deep, from z -200 to 200 (capped).
+  auto trunkF = [](const Vec& p)
+  {
+    const double e = std::hypot(p.x() / 100, p.y() / 80) - 1;
+    return std::max(e * 80, std::abs(p.z()) - 200);
+  };
+  const TriangleMesh trunk = meshImplicitFunction(trunkF, Box3{ Vec(-110, -90, -210), Vec(110, 90, 210) }, mo);
+  const TriangleMesh wide = ball(Vec(0, -20, 0), 150, 4.0);
+  const TriangleMesh narrow = ball(Vec(0, -20, 0), 50, 2.0);
+  double level = 0, uw = 0, tw = 0;
+  const double bad = lateralMisfit(trunk, wide, 5, 1.3, &level, &uw, &tw);
+  EXPECT_NEAR(uw, 300, 4);
+  EXPECT_NEAR(tw, 200, 8);
+  EXPECT_NEAR(bad, 0.5 * (300 + 10 - 1.3 * 200), 6);
+  EXPECT_LT(lateralMisfit(trunk, narrow, 5, 1.3), 0);
+}
+
+TEST(UterusHosting, RejectsBadOptions)
+{
+  const TriangleMesh body = ball(Vec::Zero(), 100);
+  const TriangleMesh uterus = ball(Vec(0, -80, 0), 60, 2.0);
+  UterusHostingOptions o;
+  o.fixedBeyond = -1;
+  EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
+  o = {};
+  EXPECT_THROW(hostUterus(body, std::vector<std::uint8_t>(3, 0), uterus, nullptr, 10, o),
+    std::invalid_argument);
+}

@@ -1,0 +1,130 @@
+// Second- and third-trimester models end to end: `gravida embed` deforms the built-in body to host
+// a unit that does not fit (a 32-week MRI phantom, whose segmentation shows the maternal bulk; a
+// 20-week ultrasound phantom, which does not), keeps the body's points and their order, and
+// refuses a 38-week unit in a body of 1.2 m with a message that says by how much, writing nothing.
+#include "CliRun.h"
+#include "MeshIO.h"
+#include "TestSupport.h"
+#include "TriangleMesh.h"
+#include "TriangleMeshDistance.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using namespace gravida;
+
+namespace
+{
+using gravida::testing::gravidaRun;
+
+fs::path scratch(const std::string& name)
+{
+  return gravida::testing::scratchPath("hosting", name);
+}
+
+nlohmann::json readJson(const fs::path& file)
+{
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+fs::path phantom(const std::string& args, const std::string& name)
+{
+  const fs::path d = scratch(name);
+  const auto r = gravidaRun("phantom " + args + " -o " + d.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  return d;
+}
+
+/// The smallest depth of the uterus's vertices under the skin (mm; negative: outside).
+double uterusDepth(const fs::path& model)
+{
+  const TriangleMesh body = readMesh(model / "body.vtp");
+  TriangleMesh uterus = readMesh(model / "ufu" / "uterine_wall.vtp");
+  keepLargestComponent(uterus);
+  const TriangleMeshDistance skin(body);
+  double depth = 1e300;
+  for (const auto& p : uterus.points)
+  {
+    depth = std::min(depth, -skin.signedDistance(p));
+  }
+  return depth;
+}
+} // namespace
+
+TEST(Hosting, ThirdTrimesterUnitMakesTheBodyFollowTheMaternalBulk)
+{
+  const fs::path ufu = phantom("--ga 32 --modality mri", "mri32");
+  const fs::path rigid = scratch("m32-rigid"), model = scratch("m32");
+  auto r = gravidaRun("embed --no-render --deform never --ufu " + ufu.string() + " -o " + rigid.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = gravidaRun("embed --no-render --ufu " + ufu.string() + " -o " + model.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  // Rigidly placed, the 32-week uterus sticks out of the non-pregnant body; deformed, it is inside.
+  EXPECT_LT(uterusDepth(rigid), -50.0);
+  EXPECT_GT(uterusDepth(model), 5.0);
+
+  const auto doc = readJson(model / "embed.json");
+  const auto& d = doc["deformation"];
+  EXPECT_EQ(d["mode"], "maternal bulk");
+  EXPECT_GT(d["largest_displacement_mm"].get<double>(), 80.0);
+  EXPECT_EQ(d["far_points_moved"].get<int>(), 0);
+  EXPECT_GT(d["bulk_skin_points"].get<int>(), 1000);
+  EXPECT_GE(d["iterations"].get<int>(), 1);
+  EXPECT_GT(doc["checks"]["abdominal_wall_mm"]["skin_to_uterus_min"].get<double>(), 5.0);
+  EXPECT_GT(doc["checks"]["abdominal_wall_mm"]["image_wall_min"].get<double>(), 15.0);
+
+  // Same points, same order: the rigid model's body is the rest body; far from the uterus
+  // (the feet, the head) nothing moved.
+  const TriangleMesh rest = readMesh(rigid / "body.vtp"), moved = readMesh(model / "body.vtp");
+  ASSERT_EQ(rest.points.size(), moved.points.size());
+  ASSERT_EQ(rest.triangles, moved.triangles);
+  std::size_t farMoved = 0;
+  for (std::size_t i = 0; i < rest.points.size(); ++i)
+  {
+    if (rest.points[i].z() < 300 || rest.points[i].z() > 1550)
+    {
+      farMoved += (rest.points[i] - moved.points[i]).norm() > 1e-9;
+    }
+  }
+  EXPECT_EQ(farMoved, 0u);
+  EXPECT_TRUE(computeMeshProperties(moved).closed);
+}
+
+TEST(Hosting, UnitWithoutMaternalTissueGetsTheDefaultWall)
+{
+  const fs::path ufu = phantom("--ga 20 --modality us", "us20");
+  const fs::path model = scratch("mu20");
+  const auto r = gravidaRun("embed --no-render --ufu " + ufu.string() + " -o " + model.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto doc = readJson(model / "embed.json");
+  EXPECT_EQ(doc["deformation"]["mode"], "uterus with the default wall");
+  bool noted = false;
+  for (const auto& n : doc["notes"])
+  {
+    noted = noted || n.get<std::string>().find("no maternal tissue") != std::string::npos;
+  }
+  EXPECT_TRUE(noted) << doc["notes"].dump();
+  // The default wall is 15 mm; the targets are soft (a few mm).
+  EXPECT_GT(uterusDepth(model), 10.0);
+}
+
+TEST(Hosting, UnitLargerThanTheBodyIsRefusedWithNothingWritten)
+{
+  // The phantom's exact surfaces stand for a reconstruction (the refusal comes before anything
+  // depends on how the meshes were made).
+  const fs::path withTruth = phantom("--ga 38 --modality mri", "mri38");
+  const fs::path out = scratch("m38-small");
+  const auto r = gravidaRun(
+    "embed --no-render --stature 1200 --ufu " + withTruth.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.err.find("larger than the body can host"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("does not fit by"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
