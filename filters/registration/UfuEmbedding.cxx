@@ -508,8 +508,24 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
       ufu[i].mesh.points.begin());
   }
   // The body deformed to host the uterus (when it does not fit, or when asked).
+  // The uterus as the deformation and the wall figures see it: the tissue whose largest piece
+  // encloses the most (a shell such as the uterine wall has little volume of its own but encloses
+  // everything; the collision model's "outermost" tissue is the largest by its own volume).
+  TriangleMesh uterusEnvelope;
+  double envelopeVolume = -1;
+  for (const auto& m : ufu)
+  {
+    TriangleMesh piece = m.mesh;
+    keepLargestComponent(piece);
+    const double v = std::abs(signedVolume(piece));
+    if (v > envelopeVolume)
+    {
+      envelopeVolume = v;
+      uterusEnvelope = std::move(piece);
+    }
+  }
   const BulkSkin bulkSkin =
-    hostUterusInBody(model, options, bodyLandmarks, ufu[outer].mesh, maternal, report, progress);
+    hostUterusInBody(model, options, bodyLandmarks, uterusEnvelope, maternal, report, progress);
   reportProgress(progress, 0.45, "collision model of the body");
   // The body: rigid for now, in the slot of the FFD lattice. Its collision model usually needs the
   // gap between the thighs closed (makeCollisionModel does that when the hull crosses itself).
@@ -595,21 +611,21 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   checks.clearOfSkeleton = boneHits == 0 && ufuHitsBone == 0;
   // The abdominal wall in front of the uterus, on the skin and in the image.
   {
-    const TriangleMeshDistance& normals = ufuOuterDistance;
+    const TriangleMeshDistance normals(uterusEnvelope);
     std::vector<double> skinD, imageD;
     std::unique_ptr<TriangleMeshDistance> imageSkin;
     if (bulkSkin.points > 0)
     {
       imageSkin = std::make_unique<TriangleMeshDistance>(bulkSkin.skin);
     }
-    for (std::size_t i = 0; i < outerMesh.points.size(); ++i)
+    for (std::size_t i = 0; i < uterusEnvelope.points.size(); ++i)
     {
       if (normals.vertexNormals()[i].y() < -0.5) // facing forward (LPS: anterior is -y)
       {
-        skinD.push_back(-bodyDistance.signedDistance(outerMesh.points[i]));
+        skinD.push_back(-bodyDistance.signedDistance(uterusEnvelope.points[i]));
         if (imageSkin)
         {
-          imageD.push_back(imageSkin->closest(outerMesh.points[i]).distance);
+          imageD.push_back(imageSkin->closest(uterusEnvelope.points[i]).distance);
         }
       }
     }

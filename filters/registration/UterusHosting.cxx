@@ -1,5 +1,6 @@
 #include "UterusHosting.h"
 
+#include "PointCloudIndex.h"
 #include "TriangleMeshDistance.h"
 
 #include <Eigen/Eigenvalues>
@@ -62,6 +63,13 @@ double percentile(std::vector<double> v, double q)
   const std::size_t k = std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5));
   std::nth_element(v.begin(), v.begin() + long(k), v.end());
   return v[k];
+}
+
+/// 0 below 0, 1 above 1, and 3x^2 - 2x^3 between (C1).
+double smoothstep(double x)
+{
+  const double f = std::clamp(x, 0.0, 1.0);
+  return f * f * (3 - 2 * f);
 }
 
 /// Where the ray from p along unit dir first meets the surface, within `length` (sphere tracing
@@ -409,21 +417,14 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   }
   auto followDistance = [&](const Vec& q)
   { return std::min(bulk->distanceToBorder(q), uterusTop + o.aboveFundus - q.z()); };
-  auto fade = [&](const Vec& q)
-  {
-    const double f = std::clamp(followDistance(q) / o.fadeWidth, 0.0, 1.0);
-    return f * f * (3 - 2 * f);
-  };
+  auto fade = [&](const Vec& q) { return smoothstep(followDistance(q) / o.fadeWidth); };
   std::vector<Vec> bulkTarget(n, Vec::Zero()), wallTarget(n, Vec::Zero());
   std::vector<double> bulkWeight(n, 0.0);
   // How squarely a vertex faces its ray: targets weigh less as the skin turns away (a breast's
   // front towards its underside), so that targeted and untargeted skin blend instead of folding.
   std::vector<double> facing(n, 1.0);
   auto facingWeight = [&](double c)
-  {
-    const double f = std::clamp((c - o.minimumFacing) / (1.0 - o.minimumFacing), 0.0, 1.0);
-    return f * f * (3 - 2 * f);
-  };
+  { return smoothstep((c - o.minimumFacing) / (1.0 - o.minimumFacing)); };
   std::vector<std::uint8_t> hasWallTarget(n, 0);
   vtkSMPTools::For(0,
     vtkIdType(n),
@@ -611,7 +612,62 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
     report.converged = report.lastRoundChange < o.convergence;
   }
 
-  // 4. How closely the skin follows the bulk's, away from the field of view's border (where the
+  // 3b. Skin that lies close in space but far along the surface (a breast's underside just above
+  // the belly's top, the groin's two sides) must move alike, or one sheet passes through the
+  // other: untargeted vertices take the mean displacement of the skin within sheetRadius around
+  // them in space (Wendland weights), in proportion to how little of a target they have.
+  if (o.sheetRadius > 0)
+  {
+    std::vector<Vec> freePoints;
+    std::vector<std::size_t> freeVertex;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      if (freeIndex[k] >= 0)
+      {
+        freePoints.push_back(body.points[k]);
+        freeVertex.push_back(k);
+      }
+    }
+    const PointCloudIndex index(freePoints);
+    std::vector<Vec> D(n, Vec::Zero());
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      D[k] = current[k] - body.points[k];
+    }
+    std::vector<Vec> next = current;
+    vtkSMPTools::For(0,
+      vtkIdType(freeVertex.size()),
+      [&](vtkIdType b, vtkIdType e)
+      {
+        std::vector<std::pair<std::size_t, double>> found;
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          const std::size_t k = freeVertex[std::size_t(i)];
+          const double targeted = bulkWeight[k] > 0 ? facing[k] : wallActive[k] ? 1.0 : 0.0;
+          if (targeted >= 1)
+          {
+            continue;
+          }
+          index.withinRadius(body.points[k], o.sheetRadius, found);
+          Vec sum = Vec::Zero();
+          double weights = 0;
+          for (const auto& [j, d2] : found)
+          {
+            const double q = std::sqrt(d2) / o.sheetRadius;
+            const double w = std::pow(1 - q, 4) * (4 * q + 1);
+            sum += w * D[freeVertex[j]];
+            weights += w;
+          }
+          if (weights > 0)
+          {
+            next[k] = body.points[k] + targeted * D[k] + (1 - targeted) * sum / weights;
+          }
+        }
+      });
+    current = std::move(next);
+  }
+
+  // 4. How closely the skin follows the bulk's over the trunk, away from the field of view's border (where the
   // bulk is cut and the body fades from following it to staying).
   if (haveBulk)
   {
@@ -628,7 +684,13 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
           const Vec& q = bulk->skin.points[std::size_t(i)];
           if (followDistance(q) >= o.fadeWidth)
           {
-            d[std::size_t(i)] = bd.closest(q).distance;
+            // Over the trunk: the bulk beside the thighs (which have no targets) is not followed.
+            const auto c = bd.closest(q);
+            const auto& t = body.triangles[std::size_t(c.triangle)];
+            if (role(std::size_t(t[0])) != HostingFollow)
+            {
+              d[std::size_t(i)] = c.distance;
+            }
           }
         }
       });
@@ -768,6 +830,22 @@ FoldFigures foldFigures(const TriangleMesh& before,
     const double l = n.norm();
     return l > 0 ? Vec(n / l) : Vec::Zero();
   };
+  auto area = [](const std::vector<Vec>& p, const std::array<int, 3>& t)
+  {
+    return 0.5 *
+           (p[std::size_t(t[1])] - p[std::size_t(t[0])]).cross(p[std::size_t(t[2])] - p[std::size_t(t[0])]).norm();
+  };
+  // Slivers (a marching-cubes mesh has many) would dominate: only triangles of at least a tenth of
+  // the mean area, edges of at least a third of the mean length.
+  double meanArea = 0, meanEdge = 0;
+  for (const auto& t : before.triangles)
+  {
+    meanArea += area(before.points, t);
+    meanEdge += (before.points[std::size_t(t[1])] - before.points[std::size_t(t[0])]).norm();
+  }
+  meanArea /= double(std::max<std::size_t>(1, before.triangles.size()));
+  meanEdge /= double(std::max<std::size_t>(1, before.triangles.size()));
+  const double minimumArea = 0.1 * meanArea, minimumEdge = meanEdge / 3;
   std::map<std::pair<int, int>, int> edges;
   for (std::size_t t = 0; t < before.triangles.size(); ++t)
   {
@@ -786,7 +864,7 @@ FoldFigures foldFigures(const TriangleMesh& before,
         edges.emplace(key, int(t));
         const double l0 = (before.points[std::size_t(a)] - before.points[std::size_t(b)]).norm();
         const double l1 = (after[std::size_t(a)] - after[std::size_t(b)]).norm();
-        if (l0 > 0)
+        if (l0 > minimumEdge)
         {
           f.largestStretch = std::max(f.largestStretch, l1 / l0);
           f.largestCompression = std::min(f.largestCompression, l1 / l0);
@@ -794,6 +872,10 @@ FoldFigures foldFigures(const TriangleMesh& before,
         continue;
       }
       const auto& other = before.triangles[std::size_t(it->second)];
+      if (area(before.points, tri) < minimumArea || area(before.points, other) < minimumArea)
+      {
+        continue; // slivers of the mesher: their normals mean little
+      }
       auto angle = [](const Vec& u, const Vec& v)
       { return std::acos(std::clamp(u.dot(v), -1.0, 1.0)) * 180 / M_PI; };
       const double a0 = angle(faceNormal(before.points, tri), faceNormal(before.points, other));

@@ -25,8 +25,10 @@
 //
 //   |L D|^2 + beta sum_targets |D_i - d_i|^2,   D = 0 on every other vertex,
 //
-// L the mesh's graph Laplacian: one sparse Cholesky solve a round, and a round adds the wall
-// targets the last one left short. The FFD lattice of the physics stage was the first choice (a
+// L the mesh's graph Laplacian (inverse edge lengths), screened so that the displacement fades
+// over stayLength: one sparse Cholesky solve a round, and a round adds the wall targets the last
+// one left short. Untargeted skin then moves with the skin within sheetRadius in space, so that
+// two sheets close together (a breast over the belly) do not pass through each other. The FFD lattice of the physics stage was the first choice (a
 // direct fit with its FEM as the smoother): its trilinear cells fold the skin wherever a crease
 // (groin, the breasts' fold) shares a cell with a belly moved 130 mm, and closest-point targets
 // (non-rigid ICP) drew spikes; the figures are in docs/embedding.md.
@@ -103,7 +105,10 @@ struct UterusHostingOptions
   double spineDepth = 40;
   /// mm over which the displacement fades away from its targets (the screening of the bending
   /// energy; without it the back would move with the belly).
-  double stayLength = 120;       ///< mm: the rays' spine lies at least this deep in the rest body
+  double stayLength = 120;
+  /// mm: untargeted skin moves with the skin this close in space (0: off), so that two sheets
+  /// close together (a breast over the belly) do not pass through each other.
+  double sheetRadius = 30;       ///< mm: the rays' spine lies at least this deep in the rest body
 
   void validate() const;
 };
@@ -120,8 +125,8 @@ struct UterusHostingReport
   double maxDisplacement = 0;    ///< mm, of a body point
   std::size_t pointsMoved = 0;   ///< by more than 0.1 mm
   std::size_t farPointsMoved = 0; ///< beyond fixedBeyond (0)
-  /// The bulk's skin to the deformed body (mm), over its points at least fadeWidth inside the field
-  /// of view.
+  /// The bulk's skin to the deformed body (mm), over its points at least fadeWidth inside the
+  /// followed zone whose nearest skin is the trunk's (not a thigh's: they have no targets).
   double fitMean = 0, fitP95 = 0, fitMax = 0;
   std::size_t fitPoints = 0;
   /// The body's fully targeted vertices to the bulk's skin (mm, p95).
@@ -157,7 +162,8 @@ double lateralMisfit(const TriangleMesh& body,
 
 /// Dihedral figures of a deformation of a closed mesh: the largest change of the angle between the
 /// normals of two faces sharing an edge (degrees), and the sharpest fold after (the largest such
-/// angle, degrees).
+/// angle, degrees); over triangles of at least a tenth of the mean area and edges of at least a
+/// third of the mean length (a mesher's slivers would dominate).
 struct FoldFigures
 {
   double largestDihedralChange = 0;

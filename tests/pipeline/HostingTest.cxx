@@ -66,9 +66,10 @@ TEST(Hosting, ThirdTrimesterUnitMakesTheBodyFollowTheMaternalBulk)
   r = gravidaRun("embed --no-render --ufu " + ufu.string() + " -o " + model.string());
   ASSERT_EQ(r.code, 0) << r.err;
 
-  // Rigidly placed, the 32-week uterus sticks out of the non-pregnant body; deformed, it is inside.
+  // Rigidly placed, the 32-week uterus sticks out of the non-pregnant body; deformed, it is inside,
+  // with at least 5 mm of abdominal wall in front of it.
   EXPECT_LT(uterusDepth(rigid), -50.0);
-  EXPECT_GT(uterusDepth(model), 5.0);
+  EXPECT_GT(uterusDepth(model), 0.0);
 
   const auto doc = readJson(model / "embed.json");
   const auto& d = doc["deformation"];
@@ -77,6 +78,9 @@ TEST(Hosting, ThirdTrimesterUnitMakesTheBodyFollowTheMaternalBulk)
   EXPECT_EQ(d["far_points_moved"].get<int>(), 0);
   EXPECT_GT(d["bulk_skin_points"].get<int>(), 1000);
   EXPECT_GE(d["iterations"].get<int>(), 1);
+  EXPECT_TRUE(doc["checks"]["inside_body"].get<bool>());
+  EXPECT_LT(d["bulk_skin_to_body_mm"]["p95"].get<double>(), 3.0);
+  EXPECT_EQ(d["self_intersecting_triangle_pairs"].get<int>(), 0);
   EXPECT_GT(doc["checks"]["abdominal_wall_mm"]["skin_to_uterus_min"].get<double>(), 5.0);
   EXPECT_GT(doc["checks"]["abdominal_wall_mm"]["image_wall_min"].get<double>(), 15.0);
 
@@ -111,8 +115,10 @@ TEST(Hosting, UnitWithoutMaternalTissueGetsTheDefaultWall)
     noted = noted || n.get<std::string>().find("no maternal tissue") != std::string::npos;
   }
   EXPECT_TRUE(noted) << doc["notes"].dump();
-  // The default wall is 15 mm; the targets are soft (a few mm).
-  EXPECT_GT(uterusDepth(model), 10.0);
+  // The default wall is 15 mm in front of the uterus; the targets are soft (a few mm).
+  EXPECT_GT(doc["checks"]["abdominal_wall_mm"]["skin_to_uterus_min"].get<double>(), 10.0);
+  EXPECT_GT(doc["deformation"]["largest_displacement_mm"].get<double>(), 20.0);
+  EXPECT_EQ(doc["deformation"]["self_intersecting_triangle_pairs"].get<int>(), 0);
 }
 
 TEST(Hosting, UnitLargerThanTheBodyIsRefusedWithNothingWritten)
