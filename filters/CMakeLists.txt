@@ -40,6 +40,7 @@ add_library(gravida_filters
   deformation/BvhMotion.cxx
   registration/UfuEmbedding.cxx
   registration/UterusHosting.cxx
+  MeshGeometry.cxx
   deformation/CollisionModel.cxx
   deformation/CorotationalHexahedronFem.cxx
   deformation/HexahedronElement.cxx

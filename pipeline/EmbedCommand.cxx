@@ -197,9 +197,7 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
   options.similarity = job.similarity;
   options.strict = job.strict;
   options.inclinationDegrees = job.inclination;
-  options.hosting = job.deform == "always" ? HostingMode::Always
-                    : job.deform == "never" ? HostingMode::Never
-                                            : HostingMode::Auto;
+  options.hosting = job.deform;
   options.defaultWall = job.defaultWall;
   EmbeddingReport report;
   WomanModel model;
@@ -294,7 +292,7 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     { "ufu", ufuJson }, { "body", bodyRep }, { "skeleton", skeletonJson }
   };
   const HostingFigures& hf = report.hosting;
-  const UterusHostingReport& hl = hf.lattice;
+  const UterusHostingReport& hl = hf.field;
   auto foldJson = [](const FoldFigures& f)
   {
     return nlohmann::json{ { "largest_dihedral_change_degrees", f.largestDihedralChange },
@@ -305,7 +303,7 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
   };
   nlohmann::json deformation = { { "mode", hf.mode },
     { "reason", hf.reason },
-    { "asked", job.deform },
+    { "asked", toString(job.deform) },
     { "lateral_misfit_mm", hf.misfit },
     { "lateral_misfit_level_mm", hf.misfitLevel },
     { "uterus_width_mm", hf.uterusWidth },

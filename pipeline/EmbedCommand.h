@@ -6,6 +6,7 @@
 #pragma once
 
 #include "Progress.h"
+#include "UfuEmbedding.h"
 #include "WomanBody.h"
 
 #include <filesystem>
@@ -34,7 +35,7 @@ struct EmbedJob
   int renderSize = 600;
   bool strict = false; ///< a failed placement check is an error (nothing written)
   std::optional<double> inclination; ///< degrees; empty: as the landmarks place the unit
-  std::string deform = "auto";       ///< auto, always or never (HostingMode)
+  HostingMode deform = HostingMode::Auto;
   double defaultWall = 15;           ///< mm, for a unit without maternal tissue
   std::filesystem::path outputFolder;
 };

@@ -380,7 +380,9 @@ int main(int argc, char** argv)
       ej.outputFolder = embedOut;
       if (inclinationOption->count())
         ej.inclination = embedInclination;
-      ej.deform = embedDeform;
+      ej.deform = embedDeform == "always" ? gravida::HostingMode::Always
+                  : embedDeform == "never"  ? gravida::HostingMode::Never
+                                            : gravida::HostingMode::Auto;
       gravida::TerminalProgress bar(quiet);
       gravida::runEmbedJob(ej, std::cout, bar.callback("embed"));
     }

@@ -4,6 +4,7 @@
 #include "LatticeBehaviour.h"
 #include "LatticeMapping.h"
 #include "MechanicalSystem.h"
+#include "MeshGeometry.h"
 #include "PenaltyContact.h"
 #include "TriangleMeshDistance.h"
 #include "WomanBody.h"
@@ -40,58 +41,6 @@ const Landmark& landmark(const WomanModel& model, const char* name)
     " landmark (landmarks.mrk.json holds the femoral heads and the L3/L4 disc)");
 }
 
-// The tissue the abdominal wall is measured to: the uterine wall, else the largest UFU tissue,
-// as its outer surface only.
-TriangleMesh outerTissue(const WomanModel& model, std::string& name)
-{
-  const NamedMesh* best = model.findUfuTissue("uterine wall");
-  if (!best)
-  {
-    double volume = -1;
-    for (const auto& m : model.ufu)
-    {
-      const double v = signedVolume(m.mesh);
-      if (v > volume)
-      {
-        volume = v;
-        best = &m;
-      }
-    }
-  }
-  if (!best)
-  {
-    throw PostureInputError("the model has no UFU tissue meshes (ufu/)");
-  }
-  name = best->name;
-  TriangleMesh outer = best->mesh;
-  keepLargestComponent(outer);
-  return outer;
-}
-
-std::vector<Vec> vertexNormals(const TriangleMesh& m)
-{
-  std::vector<Vec> n(m.points.size(), Vec::Zero());
-  for (const auto& t : m.triangles)
-  {
-    const Vec a = m.points[std::size_t(t[0])], b = m.points[std::size_t(t[1])],
-              c = m.points[std::size_t(t[2])];
-    const Vec w = (b - a).cross(c - a);
-    for (int k = 0; k < 3; ++k)
-    {
-      n[std::size_t(t[std::size_t(k)])] += w;
-    }
-  }
-  for (auto& v : n)
-  {
-    const double l = v.norm();
-    if (l > 0)
-    {
-      v /= l;
-    }
-  }
-  return n;
-}
-
 DistanceStatistics statistics(std::vector<double> d)
 {
   DistanceStatistics s;
@@ -112,7 +61,7 @@ DistanceStatistics statistics(std::vector<double> d)
 DistanceStatistics skinToUterus(const TriangleMesh& uterus, const TriangleMesh& body)
 {
   const TriangleMeshDistance skin(body);
-  const std::vector<Vec> normals = vertexNormals(uterus);
+  const std::vector<Vec> normals = areaWeightedVertexNormals(uterus);
   std::vector<std::size_t> front;
   for (std::size_t i = 0; i < uterus.points.size(); ++i)
   {
@@ -156,15 +105,6 @@ double largestCornerMotion(const Box3& box, const Eigen::Isometry3d& T)
   return d;
 }
 
-Box3 boundsOf(const TriangleMesh& m)
-{
-  Box3 b;
-  for (const auto& p : m.points)
-  {
-    b.extend(p);
-  }
-  return b;
-}
 
 std::string format(double v, int precision = 3)
 {
@@ -511,7 +451,12 @@ void PostureSimulator::State::setup()
   {
     throw PostureInputError("the body is not a closed surface");
   }
-  uterus = outerTissue(model, report.uterusTissue);
+  // The tissue the abdominal wall is measured to: the one enclosing the most (the uterine wall).
+  uterus = outerUterineSurface(model.ufu, &report.uterusTissue);
+  if (uterus.points.empty())
+  {
+    throw PostureInputError("the model has no UFU tissue meshes (ufu/)");
+  }
   // 1. The motion.
   reportProgress(progress, 0.0, "motion");
   if (o.posture == Posture::Supine)
@@ -655,7 +600,7 @@ void PostureSimulator::State::setup()
   // 2. The lattice over the trunk.
   reportProgress(progress, 0.02, "lattice");
   const double h = o.cellSize;
-  const Box3 ufuBox = boundsOf(model.ufuCollision);
+  const Box3 ufuBox = meshBounds(model.ufuCollision);
   const double zf = 0.5 * (right.z() + left.z());
   SparseGridOptions go;
   go.cellSize = h;
@@ -712,7 +657,7 @@ void PostureSimulator::State::setup()
     if (computeMeshProperties(b.mesh).closed)
     {
       bones.push_back(std::make_unique<TriangleMeshDistance>(b.mesh));
-      boneBoxes.push_back(boundsOf(b.mesh));
+      boneBoxes.push_back(meshBounds(b.mesh));
     }
   }
   vtkSMPTools::For(0,

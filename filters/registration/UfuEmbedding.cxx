@@ -4,6 +4,7 @@
 #include "RigidBehaviour.h"
 #include "SceneComponent.h"
 #include "CollisionModel.h"
+#include "MeshGeometry.h"
 #include "TriangleMeshDistance.h"
 #include "WomanBody.h"
 
@@ -113,7 +114,7 @@ double uterusInclination(const TriangleMesh& m)
 BulkSkin hostUterusInBody(WomanModel& model,
   const UfuEmbeddingOptions& options,
   const LandmarkSet& bodyLandmarks,
-  const TriangleMesh& outerTissue,
+  const TriangleMesh& uterus,
   const std::vector<NamedMesh>& maternal,
   EmbeddingReport& report,
   const ProgressCallback& progress)
@@ -121,8 +122,6 @@ BulkSkin hostUterusInBody(WomanModel& model,
   HostingFigures& hf = report.hosting;
   hf.mode = "none";
   BulkSkin skin;
-  TriangleMesh uterus = outerTissue;
-  keepLargestComponent(uterus);
   std::vector<const TriangleMesh*> bulkMeshes, others;
   for (const auto& m : maternal)
   {
@@ -190,8 +189,8 @@ BulkSkin hostUterusInBody(WomanModel& model,
   }
   // The uterus grown by the wall: where the skin must at least reach.
   const double wall = bulk ? options.minimumWall : options.defaultWall;
-  // Roles: head, neck and arms stay; the thighs follow the lattice without targets of their own
-  // (a body without regions: below the femoral heads).
+  // Roles: head, neck and arms stay; the thighs move with the skin around them, without targets of
+  // their own (a body without regions: below the femoral heads).
   std::vector<std::uint8_t> roles(model.body.points.size(), HostingTarget);
   std::vector<std::uint8_t> navel;
   if (model.bodyRegions.size() == model.body.points.size())
@@ -223,7 +222,7 @@ BulkSkin hostUterusInBody(WomanModel& model,
     bulk ? &skin : nullptr,
     wall,
     options.deformation,
-    &hf.lattice,
+    &hf.field,
     [&](double f, const std::string& step) { reportProgress(progress, 0.36 + 0.09 * f, step); });
   hf.body = foldFigures(before, model.body.points);
   if (!navel.empty())
@@ -236,10 +235,10 @@ BulkSkin hostUterusInBody(WomanModel& model,
     report.warnings.push_back("the deformed body crosses itself (" +
                               std::to_string(hf.selfIntersections) + " pairs of triangles)");
   }
-  if (bulk && hf.lattice.fitP95 > 3)
+  if (bulk && hf.field.fitP95 > 3)
   {
     report.warnings.push_back("the body follows the maternal bulk's skin to " +
-                              std::to_string(hf.lattice.fitP95) + " mm (p95), more than 3 mm");
+                              std::to_string(hf.field.fitP95) + " mm (p95), more than 3 mm");
   }
   return skin;
 }
@@ -469,10 +468,13 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = reg.rotation;
   pose.translation() = reg.translation;
+  // The uterus as the inclination, the deformation and the wall figures see it (the collision
+  // model's "outermost" tissue is the largest by its own volume; a shell such as the uterine wall
+  // has little of its own but encloses everything).
+  TriangleMesh uterusEnvelope = outerUterineSurface(ufu);
   // The inclination: the uterus's long axis in the sagittal plane, from the body's vertical.
   {
-    TriangleMesh placedOuter = ufu[outer].mesh;
-    keepLargestComponent(placedOuter);
+    TriangleMesh placedOuter = uterusEnvelope;
     transformMesh(placedOuter, Eigen::Affine3d(pose.matrix()));
     report.inclinationFromLandmarks = uterusInclination(placedOuter);
     report.inclinationDegrees = report.inclinationFromLandmarks;
@@ -508,22 +510,7 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
       ufu[i].mesh.points.begin());
   }
   // The body deformed to host the uterus (when it does not fit, or when asked).
-  // The uterus as the deformation and the wall figures see it: the tissue whose largest piece
-  // encloses the most (a shell such as the uterine wall has little volume of its own but encloses
-  // everything; the collision model's "outermost" tissue is the largest by its own volume).
-  TriangleMesh uterusEnvelope;
-  double envelopeVolume = -1;
-  for (const auto& m : ufu)
-  {
-    TriangleMesh piece = m.mesh;
-    keepLargestComponent(piece);
-    const double v = std::abs(signedVolume(piece));
-    if (v > envelopeVolume)
-    {
-      envelopeVolume = v;
-      uterusEnvelope = std::move(piece);
-    }
-  }
+  transformMesh(uterusEnvelope, Eigen::Affine3d(pose.matrix()));
   const BulkSkin bulkSkin =
     hostUterusInBody(model, options, bodyLandmarks, uterusEnvelope, maternal, report, progress);
   reportProgress(progress, 0.45, "collision model of the body");
@@ -696,7 +683,9 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   report.ufu = figures(ufuComponent, ufuCollisionReport, "rigid (6 degrees of freedom)");
   report.body = figures(bodyComponent,
     bodyCollisionReport,
-    "rigid for now; the FFD lattice of the deformation stage goes here");
+    report.hosting.field.deformed
+      ? "deformed to host the uterus (its skin's displacement field), then rigid"
+      : "rigid (the FFD lattice of the deformation stage goes here)");
   report.skeleton = figures(
     skeletonComponent, skeletonCollisionReport, "rigid, with the body (a landmark, not simulated)");
   report.skeleton.collisionParts = bones.size();

@@ -132,7 +132,7 @@ struct HostingFigures
 {
   std::string mode;          ///< "none", "maternal bulk" or "uterus with the default wall"
   std::string reason;        ///< why it ran (or why not)
-  UterusHostingReport lattice;
+  UterusHostingReport field; ///< the skin's displacement field
   FoldFigures body;          ///< the whole body
   FoldFigures abdominalWall; ///< the navel region (AbdominalWall points of the built-in body)
   std::size_t selfIntersections = 0; ///< pairs of crossing triangles of the deformed body

@@ -1,5 +1,6 @@
 #include "UterusHosting.h"
 
+#include "MeshGeometry.h"
 #include "PointCloudIndex.h"
 #include "TriangleMeshDistance.h"
 
@@ -21,38 +22,6 @@ namespace gravida
 namespace
 {
 using Vec = Eigen::Vector3d;
-
-Box3 boundsOf(const TriangleMesh& m)
-{
-  Box3 b;
-  for (const auto& p : m.points)
-  {
-    b.extend(p);
-  }
-  return b;
-}
-
-
-std::vector<Vec> vertexNormals(const TriangleMesh& m)
-{
-  std::vector<Vec> n(m.points.size(), Vec::Zero());
-  for (const auto& t : m.triangles)
-  {
-    const Vec a = m.points[std::size_t(t[0])], b = m.points[std::size_t(t[1])],
-              c = m.points[std::size_t(t[2])];
-    const Vec fn = (b - a).cross(c - a); // area-weighted
-    for (int k = 0; k < 3; ++k)
-    {
-      n[std::size_t(t[k])] += fn;
-    }
-  }
-  for (auto& v : n)
-  {
-    const double l = v.norm();
-    v = l > 0 ? Vec(v / l) : Vec::Zero();
-  }
-  return n;
-}
 
 double percentile(std::vector<double> v, double q)
 {
@@ -126,7 +95,7 @@ BulkSkin extractBulkSkin(const std::vector<const TriangleMesh*>& maternal,
   std::vector<TriangleMesh> pieces;
   for (const auto* m : maternal)
   {
-    out.fieldOfView.extend(boundsOf(*m));
+    out.fieldOfView.extend(meshBounds(*m));
     pieces.push_back(*m);
     removeSmallComponents(pieces.back(), 0.02 * std::abs(signedVolume(*m)));
   }
@@ -174,13 +143,13 @@ BulkSkin extractBulkSkin(const std::vector<const TriangleMesh*>& maternal,
       if (!m->triangles.empty())
       {
         all.push_back(std::make_unique<TriangleMeshDistance>(*m));
-        boxes.push_back(boundsOf(*m).padded(probe + 1));
+        boxes.push_back(meshBounds(*m).padded(probe + 1));
       }
     }
   }
   for (const auto* m : kept)
   {
-    const std::vector<Vec> n = vertexNormals(*m);
+    const std::vector<Vec> n = areaWeightedVertexNormals(*m);
     std::vector<std::uint8_t> air(m->points.size(), 0);
     vtkSMPTools::For(0,
       vtkIdType(m->points.size()),
@@ -244,10 +213,6 @@ void UterusHostingOptions::validate() const
   positive(fixedBeyond, "the distance beyond which nothing moves");
   positive(maxMatchDistance, "the largest correspondence distance");
   positive(convergence, "the convergence threshold");
-  if (!(wallThickness >= 0) || !std::isfinite(wallThickness))
-  {
-    throw std::invalid_argument("the wall thickness must not be negative");
-  }
   if (maxRounds < 1)
   {
     throw std::invalid_argument("at least one correspondence round is needed");
@@ -363,7 +328,7 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   const Eigen::SparseMatrix<double> LtL = Eigen::SparseMatrix<double>(L.transpose()) * L;
 
   std::vector<Vec> current = body.points;
-  const std::vector<Vec> restNormals = vertexNormals(body);
+  const std::vector<Vec> restNormals = areaWeightedVertexNormals(body);
 
   // 2. Correspondences, once, along rays from the uterus's spine: every body vertex p is seen from
   // o(p), its projection onto the middle half of a vertical segment through the uterus (moved back
@@ -405,7 +370,7 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   if (haveBulk)
   {
     skinDistance = std::make_unique<TriangleMeshDistance>(bulk->skin);
-    skinNormals = vertexNormals(bulk->skin);
+    skinNormals = areaWeightedVertexNormals(bulk->skin);
   }
   // The body follows the bulk over the abdomen: inside the field of view, and no higher than the
   // fundus (plus aboveFundus): above it the image's trunk is the lower chest, whose breasts a
@@ -745,7 +710,7 @@ double lateralMisfit(const TriangleMesh& body,
   double* trunkWidthOut)
 {
   const TriangleMeshDistance bodyDistance(body);
-  const Box3 ub = boundsOf(uterus);
+  const Box3 ub = meshBounds(uterus);
   double worst = -1e300;
   for (double z = ub.lo.z() + 5; z < ub.hi.z(); z += 10)
   {

@@ -28,10 +28,12 @@
 // L the mesh's graph Laplacian (inverse edge lengths), screened so that the displacement fades
 // over stayLength: one sparse Cholesky solve a round, and a round adds the wall targets the last
 // one left short. Untargeted skin then moves with the skin within sheetRadius in space, so that
-// two sheets close together (a breast over the belly) do not pass through each other. The FFD lattice of the physics stage was the first choice (a
-// direct fit with its FEM as the smoother): its trilinear cells fold the skin wherever a crease
-// (groin, the breasts' fold) shares a cell with a belly moved 130 mm, and closest-point targets
-// (non-rigid ICP) drew spikes; the figures are in docs/embedding.md.
+// two sheets close together (a breast over the belly) do not pass through each other.
+//
+// The FFD lattice of the physics stage was the first choice (a direct fit with its FEM as the
+// smoother): its trilinear cells fold the skin wherever a crease (groin, the breasts' fold) shares
+// a cell with a belly moved 130 mm, and closest-point targets (non-rigid ICP) drew spikes; the
+// figures are in docs/embedding.md.
 //
 // The body keeps its points and their order; points farther than fixedBeyond from the uterus
 // never move.
@@ -91,7 +93,6 @@ struct UterusHostingOptions
   /// How much a target weighs against the bending energy (per vertex; the larger, the closer the
   /// skin comes to its targets and the sharper the bend at their rim).
   double dataWeight = 100;
-  double wallThickness = 15;    ///< mm of skin kept in front of the uterus where it must be pushed
   double fixedBeyond = 450;     ///< mm from the uterus: nothing moves
   int maxRounds = 8;            ///< solves (each may add wall targets the last left short)
   double convergence = 0.5;     ///< mm: a round that moves no point more than this ends the fit
@@ -102,13 +103,13 @@ struct UterusHostingOptions
   double minimumFacing = 0.3;
   /// mm above the fundus up to which the body follows the bulk (then fades over fadeWidth).
   double aboveFundus = 20;
-  double spineDepth = 40;
+  double spineDepth = 40; ///< mm: the rays' spine lies at least this deep in the rest body
   /// mm over which the displacement fades away from its targets (the screening of the bending
   /// energy; without it the back would move with the belly).
   double stayLength = 120;
   /// mm: untargeted skin moves with the skin this close in space (0: off), so that two sheets
   /// close together (a breast over the belly) do not pass through each other.
-  double sheetRadius = 30;       ///< mm: the rays' spine lies at least this deep in the rest body
+  double sheetRadius = 30;
 
   void validate() const;
 };
@@ -135,10 +136,11 @@ struct UterusHostingReport
 };
 
 /// Deforms `body` (closed, outward) so that it follows `bulk` (may be empty) and encloses the
-/// uterus grown by `wall` mm (only where that lies outside the body). `uterus` is the outer uterine surface, for the fixedBeyond distance. `inBone`
-/// tells whether a point is inside the skeleton (its lattice nodes stay). `roles`: one HostingRole
-/// per body point, or empty (all Target). Returns the deformed points, same order. Throws
-/// std::invalid_argument for bad options or a body without a lattice there.
+/// uterus grown by `wall` mm (only where that lies outside the body). `uterus` is the outer
+/// uterine surface (also the origin of the fixedBeyond distance). `roles`: one HostingRole per
+/// body point, or empty (all Target). Returns the deformed points, same order. Throws
+/// std::invalid_argument for bad options, roles not one per point, or no point near the uterus
+/// that may move.
 std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   const std::vector<std::uint8_t>& roles,
   const TriangleMesh& uterus,
