@@ -288,6 +288,7 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
                  skeletonJson = representationJson(report.skeleton);
   bodyRep["collision_gaps_closed_mm"] = report.body.collisionGapsClosed;
   skeletonJson["collision_parts"] = report.skeleton.collisionParts;
+  ufuJson["collision_tissue"] = report.ufu.collisionTissue;
   doc["representations"] = {
     { "ufu", ufuJson }, { "body", bodyRep }, { "skeleton", skeletonJson }
   };

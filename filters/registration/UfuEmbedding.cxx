@@ -438,27 +438,21 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
       p *= reg.scale; // the similarity's scale, about the imaging origin (1 when rigid)
     }
   }
-  std::size_t outer = 0;
-  for (std::size_t i = 0; i < ufu.size(); ++i)
-  {
-    if (computeMeshProperties(ufu[i].mesh).signedVolume >
-        computeMeshProperties(ufu[outer].mesh).signedVolume)
-    {
-      outer = i;
-    }
-  }
+  // The uterus: the tissue whose largest piece encloses the most (a shell such as the uterine wall
+  // has little volume of its own but encloses everything; after 30 weeks the fetus has more than
+  // the wall). The collision model, the inclination, the deformation and the checks all see it.
+  std::string uterusTissue;
+  TriangleMesh uterusEnvelope = outerUterineSurface(ufu, &uterusTissue);
   std::vector<std::size_t> offsets;
   SceneComponent ufuComponent;
   ufuComponent.name = "utero-fetal unit";
   ufuComponent.visual = concatenate(ufu, offsets);
   CollisionModelReport ufuCollisionReport, bodyCollisionReport;
-  // The collision model encloses the outer surface of the outermost tissue (a shell such as the
-  // uterine wall also has an inner surface, and reconstructions may hold specks).
-  TriangleMesh envelope = ufu[outer].mesh;
-  keepLargestComponent(envelope);
+  // The collision model encloses the uterus's outer surface (its largest piece: a shell also has an
+  // inner surface, and reconstructions may hold specks).
   try
   {
-    ufuComponent.collision = makeCollisionModel(envelope, {}, &ufuCollisionReport);
+    ufuComponent.collision = makeCollisionModel(uterusEnvelope, {}, &ufuCollisionReport);
   }
   catch (const std::exception& e)
   {
@@ -468,10 +462,6 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = reg.rotation;
   pose.translation() = reg.translation;
-  // The uterus as the inclination, the deformation and the wall figures see it (the collision
-  // model's "outermost" tissue is the largest by its own volume; a shell such as the uterine wall
-  // has little of its own but encloses everything).
-  TriangleMesh uterusEnvelope = outerUterineSurface(ufu);
   // The inclination: the uterus's long axis in the sagittal plane, from the body's vertical.
   {
     TriangleMesh placedOuter = uterusEnvelope;
@@ -555,8 +545,7 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
 
   // 5. Checks.
   reportProgress(progress, 0.75, "checks");
-  TriangleMesh outerMesh = ufu[outer].mesh;
-  keepLargestComponent(outerMesh);
+  const TriangleMesh& outerMesh = uterusEnvelope; // placed (and the body deformed around it)
   const TriangleMeshDistance bodyDistance(bodyMesh);
   const DistanceSummary inBody = signedDistances(bodyDistance, ufuComponent.visual.points);
   EmbeddingChecks& checks = report.checks;
@@ -681,6 +670,7 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
                      Eigen::Affine3d(Eigen::Scaling(reg.scale)))
                       .inverse();
   report.ufu = figures(ufuComponent, ufuCollisionReport, "rigid (6 degrees of freedom)");
+  report.ufu.collisionTissue = uterusTissue;
   report.body = figures(bodyComponent,
     bodyCollisionReport,
     report.hosting.field.deformed

@@ -124,6 +124,7 @@ struct RepresentationFigures
   double collisionExtraVolumeFraction = 0;
   double collisionGapsClosed = 0; ///< mm, the closing radius the collision model needed
   std::size_t collisionParts = 0; ///< partwise models (the skeleton's bones)
+  std::string collisionTissue;    ///< the tissue the collision model encloses (the UFU's uterus)
   std::string behaviour;
 };
 

@@ -99,6 +99,20 @@ TEST(Hosting, ThirdTrimesterUnitMakesTheBodyFollowTheMaternalBulk)
   }
   EXPECT_EQ(farMoved, 0u);
   EXPECT_TRUE(computeMeshProperties(moved).closed);
+
+  // The contact sees the uterus: the unit's collision model encloses the uterine wall (at 32 weeks
+  // the fetus has more volume of its own than the wall, and a model around it would let the skin
+  // into the wall).
+  EXPECT_EQ(doc["representations"]["ufu"]["collision_tissue"], "uterine wall");
+  TriangleMesh wall = readMesh(model / "ufu" / "uterine_wall.vtp");
+  keepLargestComponent(wall);
+  const TriangleMeshDistance collision(readMesh(model / "collision" / "ufu.vtp"));
+  std::size_t outside = 0;
+  for (const auto& p : wall.points)
+  {
+    outside += collision.signedDistance(p) > 0.5;
+  }
+  EXPECT_EQ(outside, 0u);
 }
 
 TEST(Hosting, UnitWithoutMaternalTissueGetsTheDefaultWall)
