@@ -12,6 +12,7 @@
 #include "UfuEmbedding.h"
 #include "VtkMeshConversion.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include <vtkPolyData.h>
@@ -308,7 +309,13 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     { "lateral_misfit_mm", hf.misfit },
     { "lateral_misfit_level_mm", hf.misfitLevel },
     { "uterus_width_mm", hf.uterusWidth },
-    { "trunk_width_mm", hf.trunkWidth } };
+    { "trunk_width_mm", hf.trunkWidth },
+    { "uterus_top_mm", hf.uterusTop } };
+  if (!std::isnan(hf.highestUterus))
+  {
+    deformation["highest_uterus_mm"] = hf.highestUterus;
+    deformation["height_misfit_mm"] = hf.heightMisfit;
+  }
   if (hl.deformed || hf.mode != "none")
   {
     deformation["smoother"] = { { "method",

@@ -479,8 +479,11 @@ struct UteroFetalPhantom::Model
     const double arc = rho * std::acos(std::clamp(a.dot(b / rho), -1.0, 1.0));
     return std::max(0.0, placentaThickness * (1.0 - arc * arc / (placentaRadius * placentaRadius)));
   }
-  /// Everything inside the uterine wall (or the endometrium): sac and placenta.
-  double cavity(const Vec& p) const { return sac(p) - placentaLayer(p); }
+  /// Everything inside the uterine wall (or the endometrium): sac and placenta. The layer unculled:
+  /// the wall and endometrium are offsets of the cavity, and where they reach beyond the
+  /// placenta's box (the ultrasound unit's 17 mm at the placenta's rim) a culled layer jumps to 0
+  /// and splits the wall in two along the box's face.
+  double cavity(const Vec& p) const { return sac(p) - placentaLayer(p, false); }
   double placenta(const Vec& p) const
   {
     if (!placentaBox.contains(p))

@@ -116,6 +116,7 @@ BulkSkin hostUterusInBody(WomanModel& model,
   const LandmarkSet& bodyLandmarks,
   const TriangleMesh& uterus,
   const std::vector<NamedMesh>& maternal,
+  std::optional<double> highestUterus,
   EmbeddingReport& report,
   const ProgressCallback& progress)
 {
@@ -153,6 +154,22 @@ BulkSkin hostUterusInBody(WomanModel& model,
     &hf.uterusWidth,
     &hf.trunkWidth);
   auto mm = [](double v) { return std::to_string(int(std::lround(v))); };
+  hf.uterusTop = meshBounds(uterus).hi.z();
+  if (highestUterus)
+  {
+    hf.highestUterus = *highestUterus;
+    hf.heightMisfit = hf.uterusTop - *highestUterus;
+    if (hf.heightMisfit > 0)
+    {
+      throw EmbeddingInputError(EmbeddingInputError::Part::Ufu,
+        "",
+        "is larger than the body can host: its uterus reaches " + mm(hf.uterusTop) +
+          " mm high, " + mm(hf.heightMisfit) + " mm above the body's bust level (" +
+          mm(*highestUterus) + " mm), above which lie the rib cage, the lungs and the heart: it " +
+          "does not fit by " + mm(hf.heightMisfit) +
+          " mm in height (a taller body, --stature, or --similarity)");
+    }
+  }
   if (hf.misfit > 0)
   {
     throw EmbeddingInputError(EmbeddingInputError::Part::Ufu,
@@ -308,6 +325,7 @@ void setBuiltInBody(UfuEmbeddingInput& input,
     [](BodyRegion r) { return static_cast<std::uint8_t>(r); });
   input.bodyLandmarks = body.landmarks();
   input.detectBodyFrame = false;
+  input.highestUterus = body.levels().bust;
 }
 
 WomanModel embedUfu(const UfuEmbeddingInput& input,
@@ -502,7 +520,8 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   // The body deformed to host the uterus (when it does not fit, or when asked).
   transformMesh(uterusEnvelope, Eigen::Affine3d(pose.matrix()));
   const BulkSkin bulkSkin =
-    hostUterusInBody(model, options, bodyLandmarks, uterusEnvelope, maternal, report, progress);
+    hostUterusInBody(model, options, bodyLandmarks, uterusEnvelope, maternal,
+      input.highestUterus, report, progress);
   reportProgress(progress, 0.45, "collision model of the body");
   // The body: rigid for now, in the slot of the FFD lattice. Its collision model usually needs the
   // gap between the thighs closed (makeCollisionModel does that when the hull crosses itself).

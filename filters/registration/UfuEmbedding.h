@@ -13,12 +13,12 @@
 //       than the trunk;
 //   4. the three representations (SceneComponent.h): the UFU is a rigid component whose rest pose
 //      is the imaging frame; the registration becomes its pose and its mappings move the visual
-//      meshes and the collision model (around its outermost tissue) together. The body gets a
+//      meshes and the collision model (around the uterus: MeshGeometry.h) together. The body gets a
 //      collision model (gaps between the thighs closed when needed) and a rigid behaviour in the
 //      slot of the FFD lattice; the skeleton a collision model per bone;
-//   5. checks by signed distances: every UFU vertex inside the body, the share of the outermost
-//      tissue inside the pelvic region (in the skeleton's canonical frame), no UFU vertex inside a
-//      bone and no bone vertex inside the UFU.
+//   5. checks by signed distances: every UFU vertex inside the body, the share of the uterus
+//      inside the pelvic region (in the skeleton's canonical frame), no vertex of the uterus inside
+//      a bone and no bone vertex inside the uterus.
 //
 // Inputs: the UFU as closed tissue meshes in its imaging frame (LPS mm) with its three landmarks;
 // the body as a closed mesh (LPS mm, or in a file's units and axes with detectBodyFrame) with
@@ -35,6 +35,7 @@
 #include "WomanModel.h"
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -63,6 +64,10 @@ struct UfuEmbeddingInput
   bool detectBodyFrame = false;
   /// What the notes call the body ("victoria.obj"); empty: nothing.
   std::string bodyName;
+  /// The highest the uterus may reach in the body (LPS z, mm, in the body's frame after any frame
+  /// detection): the built-in body's bust level (setBuiltInBody); above it lie the rib cage, the
+  /// lungs and the heart. Empty (a body mesh from elsewhere): no height limit.
+  std::optional<double> highestUterus;
 };
 
 /// When the body is deformed to host the uterus (UterusHosting.h).
@@ -110,7 +115,7 @@ struct EmbeddingChecks
   bool insideBody = false;
   std::size_t ufuPointsOutsideBody = 0;
   double skinClearance = 0;        ///< mm, smallest depth of a UFU vertex under the skin
-  double pelvicRegionFraction = 0; ///< of the outermost tissue's vertices
+  double pelvicRegionFraction = 0; ///< of the uterus's vertices
   bool clearOfSkeleton = false;
   double skeletonClearance = 0; ///< mm
   std::vector<BoneClearance> bones;
@@ -139,6 +144,11 @@ struct HostingFigures
   std::size_t selfIntersections = 0; ///< pairs of crossing triangles of the deformed body
   double misfit = 0;         ///< mm (negative: room to spare), lateralMisfit
   double misfitLevel = 0, uterusWidth = 0, trunkWidth = 0;
+  /// The uterus's top and the highest it may reach (LPS z, mm; no limit: NaN), and by how much it
+  /// rises above it (mm, negative: room to spare; NaN without a limit).
+  double uterusTop = 0;
+  double highestUterus = std::numeric_limits<double>::quiet_NaN();
+  double heightMisfit = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The abdominal wall in front of the uterus: the distance from the uterus's anterior vertices

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -106,6 +107,14 @@ TEST(Hosting, ThirdTrimesterUnitMakesTheBodyFollowTheMaternalBulk)
   EXPECT_EQ(doc["representations"]["ufu"]["collision_tissue"], "uterine wall");
   TriangleMesh wall = readMesh(model / "ufu" / "uterine_wall.vtp");
   keepLargestComponent(wall);
+  // The height limit: the uterus's top (the wall's highest point) lies below the bust level.
+  double top = -1e300;
+  for (const auto& p : wall.points)
+  {
+    top = std::max(top, p.z());
+  }
+  EXPECT_NEAR(d["uterus_top_mm"].get<double>(), top, 0.5);
+  EXPECT_LT(d["height_misfit_mm"].get<double>(), 0.0);
   const TriangleMeshDistance collision(readMesh(model / "collision" / "ufu.vtp"));
   std::size_t outside = 0;
   for (const auto& p : wall.points)
@@ -129,8 +138,13 @@ TEST(Hosting, UnitWithoutMaternalTissueGetsTheDefaultWall)
     noted = noted || n.get<std::string>().find("no maternal tissue") != std::string::npos;
   }
   EXPECT_TRUE(noted) << doc["notes"].dump();
-  // The default wall is 15 mm in front of the uterus; the targets are soft (a few mm).
+  // The default wall is 15 mm in front of the uterus; the targets are soft (a few mm). The whole
+  // unit is inside the body and clear of the skeleton (the phantom's wall once had a crack along
+  // the placenta's box, and its fundus stuck out of the skin).
   EXPECT_GT(doc["checks"]["abdominal_wall_mm"]["skin_to_uterus_min"].get<double>(), 10.0);
+  EXPECT_TRUE(doc["checks"]["inside_body"].get<bool>());
+  EXPECT_TRUE(doc["checks"]["clear_of_skeleton"].get<bool>());
+  EXPECT_EQ(doc["representations"]["ufu"]["collision_tissue"], "uterine wall");
   EXPECT_GT(doc["deformation"]["largest_displacement_mm"].get<double>(), 20.0);
   EXPECT_EQ(doc["deformation"]["self_intersecting_triangle_pairs"].get<int>(), 0);
 }
@@ -146,5 +160,8 @@ TEST(Hosting, UnitLargerThanTheBodyIsRefusedWithNothingWritten)
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.err.find("larger than the body can host"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("does not fit by"), std::string::npos) << r.err;
+  // In a body of 1.2 m the 38-week fundus rises above the bust: the height says by how much (the
+  // width alone would miss it by half a millimetre, docs/embedding.md).
+  EXPECT_NE(r.err.find("above the body's bust level"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
