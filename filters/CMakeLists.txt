@@ -10,6 +10,7 @@ add_library(gravida_filters
   phantom/WomanBody.cxx
   phantom/PelvisSkeleton.cxx
   phantom/PhantomImaging.cxx
+  fat/FatBrush.cxx
   ImplicitSurfaceMesher.cxx
   PartitionMesher.cxx
   voxelization/MeshVoxelization.cxx
@@ -74,7 +75,8 @@ gravida_target_warnings(gravida_filters_cgal)
 target_include_directories(gravida_filters PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/phantom
   ${CMAKE_CURRENT_SOURCE_DIR}/reconstruction ${CMAKE_CURRENT_SOURCE_DIR}/registration
-  ${CMAKE_CURRENT_SOURCE_DIR}/deformation ${CMAKE_CURRENT_SOURCE_DIR}/voxelization)
+  ${CMAKE_CURRENT_SOURCE_DIR}/deformation ${CMAKE_CURRENT_SOURCE_DIR}/voxelization
+  ${CMAKE_CURRENT_SOURCE_DIR}/fat)
 target_link_libraries(gravida_filters PUBLIC Eigen3::Eigen ${VTK_LIBRARIES}
   PRIVATE nanoflann::nanoflann gravida_filters_cgal)
 gravida_target_warnings(gravida_filters)

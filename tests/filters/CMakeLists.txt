@@ -58,3 +58,9 @@ gravida_add_gtest(gravida_voxelization_tests
     voxelization/ModelVoxelizationTest.cxx voxelization/DebyeFitTest.cxx
   LIBS gravida_io gravida_filters)
 vtk_module_autoinit(TARGETS gravida_voxelization_tests MODULES ${VTK_LIBRARIES})
+
+# The fat layer's sculpting brush against its formula (flat skin, a sphere; a fraction of a second).
+gravida_add_gtest(gravida_fat_tests
+  SOURCES fat/FatBrushTest.cxx
+  LIBS gravida_filters)
+vtk_module_autoinit(TARGETS gravida_fat_tests MODULES ${VTK_LIBRARIES})
