@@ -3,6 +3,7 @@ include(${ITK_USE_FILE})
 add_library(gravida_io
   AtomicFile.cxx
   BvhIO.cxx
+  FatStrokesIO.cxx
   FileFormat.cxx
   GprMaxIO.cxx
   ImageIO.cxx

@@ -211,6 +211,16 @@ std::size_t FatSculpture::apply(const Eigen::Vector3d& q, double radius, double 
   return moves.size();
 }
 
+std::size_t FatSculpture::apply(const FatStroke& stroke)
+{
+  std::size_t moved = 0;
+  for (const auto& q : stroke.points)
+  {
+    moved += apply(q, stroke.radius, stroke.depth);
+  }
+  return moved;
+}
+
 std::size_t FatSculpture::markNoFat(const std::vector<Eigen::Vector3d>& points,
   const std::vector<std::vector<Eigen::Vector3d>>& lines,
   double reach)

@@ -24,6 +24,21 @@
 namespace gravida
 {
 
+/// A stroke: the brush applied once at each of its points (LPS mm), radius h and depth alpha (mm).
+struct FatStroke
+{
+  std::vector<Eigen::Vector3d> points;
+  double radius = 30;
+  double depth = 2;
+};
+
+/// Where skin and fat stay attached: points, and polylines (LPS mm).
+struct NoFatMarks
+{
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::vector<Eigen::Vector3d>> lines;
+};
+
 /// Wendland's C2 kernel with support h: (1 - r/h)^4 (4 r/h + 1) for 0 <= r < h, 0 beyond. Its
 /// integral over the plane is pi h^2 / 7.
 double wendlandKernel(double r, double h);
@@ -41,6 +56,8 @@ public:
   /// radius h (mm, > 0), depth alpha (mm, finite; negative removes). Returns how many vertices
   /// moved. Throws std::invalid_argument for a radius that is not positive or a non-finite input.
   std::size_t apply(const Eigen::Vector3d& q, double radius, double depth);
+  /// apply() at each of the stroke's points in turn; returns the moves summed.
+  std::size_t apply(const FatStroke& stroke);
 
   /// No-fat vertices: each point marks the vertex nearest to it; each line (a polyline) marks
   /// every vertex within `reach` mm of it (0: half the mean edge length, so that a line drawn on
@@ -49,6 +66,10 @@ public:
   std::size_t markNoFat(const std::vector<Eigen::Vector3d>& points,
     const std::vector<std::vector<Eigen::Vector3d>>& lines,
     double reach = 0);
+  std::size_t markNoFat(const NoFatMarks& marks, double reach = 0)
+  {
+    return markNoFat(marks.points, marks.lines, reach);
+  }
   const std::vector<std::uint8_t>& noFat() const;
 
   /// The sculpted skin: the original's points moved, its triangles.

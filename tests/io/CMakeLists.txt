@@ -1,7 +1,7 @@
 include(${ITK_USE_FILE})
 gravida_add_gtest(gravida_io_tests
   SOURCES ImageIOTest.cxx MeshIOTest.cxx LandmarkIOTest.cxx LabelTableIOTest.cxx BadInputTest.cxx
-    TransformIOTest.cxx ModelFolderTest.cxx BvhIOTest.cxx GprMaxIOTest.cxx
+    TransformIOTest.cxx ModelFolderTest.cxx BvhIOTest.cxx GprMaxIOTest.cxx FatStrokesIOTest.cxx
   LIBS gravida_io ${ITK_LIBRARIES})
 # h5dump (hdf5-tools) reads the gprMax export back independently of Gravida's reader.
 find_program(GRAVIDA_H5DUMP_EXECUTABLE h5dump)
