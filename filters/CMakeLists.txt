@@ -11,6 +11,7 @@ add_library(gravida_filters
   phantom/PelvisSkeleton.cxx
   phantom/PhantomImaging.cxx
   fat/FatBrush.cxx
+  fat/DefaultFatMarks.cxx
   ImplicitSurfaceMesher.cxx
   PartitionMesher.cxx
   voxelization/MeshVoxelization.cxx

@@ -25,6 +25,7 @@ target_link_libraries(gravida_voxelization_benchmark PRIVATE gravida_filters gra
 gravida_target_warnings(gravida_voxelization_benchmark)
 vtk_module_autoinit(TARGETS gravida_voxelization_benchmark MODULES ${VTK_LIBRARIES})
 add_executable(gravida_fat_brush_benchmark FatBrushBenchmark.cxx)
-target_link_libraries(gravida_fat_brush_benchmark PRIVATE gravida_filters)
+target_include_directories(gravida_fat_brush_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(gravida_fat_brush_benchmark PRIVATE gravida_filters gravida_io)
 gravida_target_warnings(gravida_fat_brush_benchmark)
 vtk_module_autoinit(TARGETS gravida_fat_brush_benchmark MODULES ${VTK_LIBRARIES})
