@@ -12,6 +12,7 @@ add_library(gravida_filters
   phantom/PhantomImaging.cxx
   fat/FatBrush.cxx
   fat/DefaultFatMarks.cxx
+  fat/vtkGravidaFatBrush.cxx
   ImplicitSurfaceMesher.cxx
   PartitionMesher.cxx
   voxelization/MeshVoxelization.cxx

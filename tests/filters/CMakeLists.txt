@@ -61,6 +61,6 @@ vtk_module_autoinit(TARGETS gravida_voxelization_tests MODULES ${VTK_LIBRARIES})
 
 # The fat layer's sculpting brush against its formula (flat skin, a sphere; a fraction of a second).
 gravida_add_gtest(gravida_fat_tests
-  SOURCES fat/FatBrushTest.cxx fat/DefaultFatMarksTest.cxx
+  SOURCES fat/FatBrushTest.cxx fat/DefaultFatMarksTest.cxx fat/vtkGravidaFatBrushTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_fat_tests MODULES ${VTK_LIBRARIES})
