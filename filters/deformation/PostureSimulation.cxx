@@ -105,7 +105,6 @@ double largestCornerMotion(const Box3& box, const Eigen::Isometry3d& T)
   return d;
 }
 
-
 std::string format(double v, int precision = 3)
 {
   std::ostringstream s;

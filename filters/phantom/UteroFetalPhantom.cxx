@@ -445,7 +445,8 @@ struct UteroFetalPhantom::Model
   Tube cord;
   double endometrium = 0, wall = 8;
   Box3 cavityBox, placentaBox, cordBox, uterusBox;
-  Box3 wallBox; // culls the wall and endometrium: wider than uterusBox, whose faces would cut the wall flat
+  Box3 wallBox; // culls the wall and endometrium: wider than uterusBox, whose faces would cut the
+                // wall flat
   // Mother (MRI): abdomen as an elliptic cylinder along S joined to the uterus; bones.
   bool mother = false;
   Eigen::Vector2d abdomenCenter{ 0, 20 }, abdomenRadii{ 150, 105 };
@@ -508,12 +509,11 @@ struct UteroFetalPhantom::Model
                         .cwiseQuotient(abdomenRadii.cwiseProduct(abdomenRadii))
                         .norm();
     const double cyl = k1 > 0 ? k0 * (k0 - 1) / k1 : -abdomenRadii.minCoeff();
-    // The placenta's layer unculled: its box's faces would cut steps into the skin 30 mm out,
-    // where the cull's jump from the layer to 0 shows.
+    // The uterus grown by 22 mm (the cavity's placenta layer is unculled: its box's faces would cut
+    // steps into the skin 30 mm out).
     const Box3 belly = uterusBox.padded(60);
-    const double uterus = belly.contains(p)
-                            ? sac(p) - placentaLayer(p, false) - wall - endometrium - 22.0
-                            : belly.distanceOutside(p) + 60.0;
+    const double uterus =
+      belly.contains(p) ? cavity(p) - wall - endometrium - 22.0 : belly.distanceOutside(p) + 60.0;
     return smoothUnion(cyl, uterus, 50.0);
   }
   double bone(const Vec& p) const
@@ -918,7 +918,8 @@ double UteroFetalPhantom::shape(Tissue tissue, const Eigen::Vector3d& p) const
   case Tissue::Endometrium:
     return m.wallBox.contains(p) ? m.cavity(p) - m.endometrium : m.wallBox.distanceOutside(p);
   case Tissue::UterineWall:
-    return m.wallBox.contains(p) ? m.cavity(p) - m.endometrium - m.wall : m.wallBox.distanceOutside(p);
+    return m.wallBox.contains(p) ? m.cavity(p) - m.endometrium - m.wall
+                                 : m.wallBox.distanceOutside(p);
   case Tissue::MaternalTissue:
     return m.abdomen(p);
   default:

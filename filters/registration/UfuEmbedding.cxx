@@ -1,10 +1,10 @@
 #include "UfuEmbedding.h"
 
+#include "CollisionModel.h"
+#include "MeshGeometry.h"
 #include "PelvisSkeleton.h"
 #include "RigidBehaviour.h"
 #include "SceneComponent.h"
-#include "CollisionModel.h"
-#include "MeshGeometry.h"
 #include "TriangleMeshDistance.h"
 #include "WomanBody.h"
 
@@ -13,8 +13,8 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -163,11 +163,10 @@ BulkSkin hostUterusInBody(WomanModel& model,
     {
       throw EmbeddingInputError(EmbeddingInputError::Part::Ufu,
         "",
-        "is larger than the body can host: its uterus reaches " + mm(hf.uterusTop) +
-          " mm high, " + mm(hf.heightMisfit) + " mm above the body's bust level (" +
-          mm(*highestUterus) + " mm), above which lie the rib cage, the lungs and the heart: it " +
-          "does not fit by " + mm(hf.heightMisfit) +
-          " mm in height (a taller body, --stature, or --similarity)");
+        "is larger than the body can host: its uterus reaches " + mm(hf.uterusTop) + " mm high, " +
+          mm(hf.heightMisfit) + " mm above the body's bust level (" + mm(*highestUterus) +
+          " mm), above which lie the rib cage, the lungs and the heart: it does not fit by " +
+          mm(hf.heightMisfit) + " mm in height (a taller body, --stature, or --similarity)");
     }
   }
   if (hf.misfit > 0)
@@ -178,8 +177,8 @@ BulkSkin hostUterusInBody(WomanModel& model,
         mm(hf.uterusWidth) + " mm wide, and with " + mm(options.minimumWall) +
         " mm of wall each side it needs " + mm(2 * hf.misfit) + " mm more than the " +
         mm(hf.trunkWidth) + " mm trunk there can widen to (x" +
-        std::to_string(options.widening).substr(0, 4) + "): it does not fit by " +
-        mm(hf.misfit) + " mm each side (a larger body, --stature, or --similarity)");
+        std::to_string(options.widening).substr(0, 4) + "): it does not fit by " + mm(hf.misfit) +
+        " mm each side (a larger body, --stature, or --similarity)");
   }
   if (options.hosting == HostingMode::Auto && depth >= options.minimumWall)
   {
@@ -232,8 +231,7 @@ BulkSkin hostUterusInBody(WomanModel& model,
     }
   }
   const TriangleMesh before = model.body;
-  model.body.points = hostUterus(
-    before,
+  model.body.points = hostUterus(before,
     roles,
     uterus,
     bulk ? &skin : nullptr,
@@ -354,9 +352,9 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
         {
           flipOrientation(maternal.back().mesh);
         }
-        notes.push_back("left out " + m.name + " from the UFU: a maternal tissue" +
-                        (isMaternalBulkTissue(m.name) ? " (the maternal bulk the body follows)"
-                                                      : ""));
+        notes.push_back(
+          "left out " + m.name + " from the UFU: a maternal tissue" +
+          (isMaternalBulkTissue(m.name) ? " (the maternal bulk the body follows)" : ""));
       }
       else
       {
@@ -519,9 +517,8 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   }
   // The body deformed to host the uterus (when it does not fit, or when asked).
   transformMesh(uterusEnvelope, Eigen::Affine3d(pose.matrix()));
-  const BulkSkin bulkSkin =
-    hostUterusInBody(model, options, bodyLandmarks, uterusEnvelope, maternal,
-      input.highestUterus, report, progress);
+  const BulkSkin bulkSkin = hostUterusInBody(
+    model, options, bodyLandmarks, uterusEnvelope, maternal, input.highestUterus, report, progress);
   reportProgress(progress, 0.45, "collision model of the body");
   // The body: rigid for now, in the slot of the FFD lattice. Its collision model usually needs the
   // gap between the thighs closed (makeCollisionModel does that when the hull crosses itself).
@@ -564,7 +561,6 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
 
   // 5. Checks.
   reportProgress(progress, 0.75, "checks");
-  const TriangleMesh& outerMesh = uterusEnvelope; // placed (and the body deformed around it)
   const TriangleMeshDistance bodyDistance(bodyMesh);
   const DistanceSummary inBody = signedDistances(bodyDistance, ufuComponent.visual.points);
   EmbeddingChecks& checks = report.checks;
@@ -575,22 +571,22 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   // below the ischial tuberosities to the L3/L4 disc, in front of the sacrum and spine.
   const Eigen::Affine3d toCanonical = skeleton.placement().inverse();
   std::size_t inPelvis = 0;
-  for (const auto& p : outerMesh.points)
+  for (const auto& p : uterusEnvelope.points)
   {
     const Vec q = toCanonical * p;
     inPelvis += std::abs(q.x()) <= 135 && q.z() >= -80 && q.z() <= 150 && q.y() <= 110;
   }
-  checks.pelvicRegionFraction = double(inPelvis) / double(outerMesh.points.size());
+  checks.pelvicRegionFraction = double(inPelvis) / double(uterusEnvelope.points.size());
   std::size_t boneHits = 0, ufuHitsBone = 0;
   double boneClearance = 1e300;
-  const TriangleMeshDistance ufuOuterDistance(outerMesh);
+  const TriangleMeshDistance ufuOuterDistance(uterusEnvelope);
   for (const auto& bone : bones)
   {
     // The bones' own implicit functions (exact zero sets, about a distance near them) say whether
     // a UFU point is inside a bone.
     const std::size_t part = std::size_t(&bone - bones.data());
     DistanceSummary ufuToBone;
-    for (const auto& p : outerMesh.points)
+    for (const auto& p : uterusEnvelope.points)
     {
       const double d = skeleton.partFunction(part, p);
       ufuToBone.inside += d < 0;
@@ -685,9 +681,8 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   model.landmarks = bodyLandmarks;
   // ITK's convention: the transform maps body (fixed) points to UFU (moving) points; 3D Slicer
   // moves the UFU meshes placed under it onto the body.
-  model.transform = (Eigen::Affine3d(pose.matrix()) *
-                     Eigen::Affine3d(Eigen::Scaling(reg.scale)))
-                      .inverse();
+  model.transform =
+    (Eigen::Affine3d(pose.matrix()) * Eigen::Affine3d(Eigen::Scaling(reg.scale))).inverse();
   report.ufu = figures(ufuComponent, ufuCollisionReport, "rigid (6 degrees of freedom)");
   report.ufu.collisionTissue = uterusTissue;
   report.body = figures(bodyComponent,

@@ -13,22 +13,39 @@
 #include <vtkPolyData.h>
 #include <vtkTriangleFilter.h>
 
+#include <vtkSmartPointer.h>
+
 #include <cmath>
+
+namespace
+{
+/// A square of triangulated plane z = 0, side 2 * half, `resolution` cells a side.
+vtkSmartPointer<vtkTriangleFilter> triangulatedPlane(double half, int resolution)
+{
+  vtkNew<vtkPlaneSource> plane;
+  plane->SetOrigin(-half, -half, 0);
+  plane->SetPoint1(half, -half, 0);
+  plane->SetPoint2(-half, half, 0);
+  plane->SetResolution(resolution, resolution);
+  auto triangles = vtkSmartPointer<vtkTriangleFilter>::New();
+  triangles->SetInputConnection(plane->GetOutputPort());
+  return triangles;
+}
+
+vtkSmartPointer<vtkPoints> onePoint(double x, double y, double z)
+{
+  auto p = vtkSmartPointer<vtkPoints>::New();
+  p->InsertNextPoint(x, y, z);
+  return p;
+}
+} // namespace
 
 TEST(vtkGravidaFatBrush, APlaneGetsTheKernelsBump)
 {
-  vtkNew<vtkPlaneSource> plane;
-  plane->SetOrigin(-50, -50, 0);
-  plane->SetPoint1(50, -50, 0);
-  plane->SetPoint2(-50, 50, 0);
-  plane->SetResolution(100, 100);
-  vtkNew<vtkTriangleFilter> triangles;
-  triangles->SetInputConnection(plane->GetOutputPort());
+  const auto triangles = triangulatedPlane(50, 100);
   vtkNew<vtkGravidaFatBrush> brush;
   brush->SetInputConnection(triangles->GetOutputPort());
-  vtkNew<vtkPoints> stroke;
-  stroke->InsertNextPoint(0.2, 0.1, 5);
-  brush->AddStroke(stroke, 20, 3);
+  brush->AddStroke(onePoint(0.2, 0.1, 5), 20, 3);
   brush->Update();
   ASSERT_TRUE(brush->GetLastError().empty()) << brush->GetLastError();
   vtkPolyData* in = triangles->GetOutput();
@@ -55,9 +72,7 @@ TEST(vtkGravidaFatBrush, APlaneGetsTheKernelsBump)
   EXPECT_LT(worst, 1e-9);
   EXPECT_DOUBLE_EQ(top, 3.0);
   // No fat where asked, and the strokes replay from the input at every update.
-  vtkNew<vtkPoints> anchor;
-  anchor->InsertNextPoint(0, 0, 0);
-  brush->SetNoFatPoints(anchor);
+  brush->SetNoFatPoints(onePoint(0, 0, 0));
   brush->Update();
   double centre[3];
   out = brush->GetOutput();
@@ -76,14 +91,9 @@ TEST(vtkGravidaFatBrush, APlaneGetsTheKernelsBump)
 TEST(vtkGravidaFatBrush, ABadStrokeIsReported)
 {
   vtkObject::GlobalWarningDisplayOff();
-  vtkNew<vtkPlaneSource> plane;
-  vtkNew<vtkTriangleFilter> triangles;
-  triangles->SetInputConnection(plane->GetOutputPort());
   vtkNew<vtkGravidaFatBrush> brush;
-  brush->SetInputConnection(triangles->GetOutputPort());
-  vtkNew<vtkPoints> stroke;
-  stroke->InsertNextPoint(0, 0, 0);
-  brush->AddStroke(stroke, -1, 3);
+  brush->SetInputConnection(triangulatedPlane(0.5, 1)->GetOutputPort());
+  brush->AddStroke(onePoint(0, 0, 0), -1, 3);
   brush->Update();
   EXPECT_NE(brush->GetLastError().find("radius"), std::string::npos) << brush->GetLastError();
   EXPECT_EQ(brush->GetOutput()->GetNumberOfPoints(), 0);
