@@ -46,6 +46,7 @@ add_library(gravida_filters
   MeshGeometry.cxx
   deformation/CollisionModel.cxx
   deformation/CorotationalHexahedronFem.cxx
+  deformation/CorotationalTetrahedronFem.cxx
   deformation/HexahedronElement.cxx
   deformation/ImplicitEulerSolver.cxx
   deformation/LatticeBehaviour.cxx

@@ -1,5 +1,6 @@
 #include "CorotationalHexahedronFem.h"
 
+#include "ElementColouring.h"
 #include "SparseBlockMatrix.h"
 
 #include <vtkSMPTools.h>
@@ -12,75 +13,6 @@
 
 namespace gravida
 {
-namespace
-{
-// Greedy colouring: no two cells of a colour share a node. Returns the cells ordered by colour
-// and where each colour starts.
-void colourCells(const std::vector<std::array<int, 8>>& cells,
-  std::size_t nodes,
-  std::vector<int>& order,
-  std::vector<int>& start)
-{
-  std::vector<std::uint64_t> used(nodes, 0); // colours already taken around each node
-  std::vector<int> colour(cells.size(), 0);
-  int colours = 0;
-  for (std::size_t e = 0; e < cells.size(); ++e)
-  {
-    std::uint64_t taken = 0;
-    for (int n : cells[e])
-    {
-      taken |= used[std::size_t(n)];
-    }
-    int c = 0;
-    while (c < 64 && (taken >> c & 1))
-    {
-      ++c;
-    }
-    if (c == 64)
-    {
-      throw std::invalid_argument("hexahedral mesh: a node is shared by more than 63 cells");
-    }
-    colour[e] = c;
-    colours = std::max(colours, c + 1);
-    for (int n : cells[e])
-    {
-      used[std::size_t(n)] |= std::uint64_t(1) << c;
-    }
-  }
-  start.assign(std::size_t(colours) + 1, 0);
-  for (int c : colour)
-  {
-    ++start[std::size_t(c) + 1];
-  }
-  for (int c = 0; c < colours; ++c)
-  {
-    start[std::size_t(c) + 1] += start[std::size_t(c)];
-  }
-  order.resize(cells.size());
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (std::size_t e = 0; e < cells.size(); ++e)
-  {
-    order[std::size_t(fill[std::size_t(colour[e])]++)] = int(e);
-  }
-}
-
-template<typename F>
-void forEachColour(const std::vector<int>& order, const std::vector<int>& start, const F& f)
-{
-  for (std::size_t c = 0; c + 1 < start.size(); ++c)
-  {
-    vtkSMPTools::For(start[c],
-      start[c + 1],
-      [&](int b, int e)
-      {
-        for (int i = b; i < e; ++i)
-        {
-          f(std::size_t(order[std::size_t(i)]));
-        }
-      });
-  }
-}
-} // namespace
 
 CorotationalHexahedronFem::CorotationalHexahedronFem(const std::vector<Eigen::Vector3d>& restNodes,
   std::vector<std::array<int, 8>> cells,

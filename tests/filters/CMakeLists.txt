@@ -42,10 +42,10 @@ gravida_add_gtest(gravida_nesting_tests
   TIMEOUT 900)
 vtk_module_autoinit(TARGETS gravida_nesting_tests MODULES ${VTK_LIBRARIES})
 
-# The physics engine: hexahedral corotational FEM, sparse lattice and mapping, contact, implicit
+# The physics engine: hexahedral and tetrahedral corotational FEM, sparse lattice and mapping, contact, implicit
 # Euler (a few seconds).
 gravida_add_gtest(gravida_physics_tests
-  SOURCES deformation/HexahedronFemTest.cxx deformation/LatticeTest.cxx
+  SOURCES deformation/HexahedronFemTest.cxx deformation/TetrahedronFemTest.cxx deformation/LatticeTest.cxx
     deformation/ContactTest.cxx deformation/SolverTest.cxx deformation/PostureTest.cxx
   LIBS gravida_filters)
 target_include_directories(gravida_physics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/deformation)

@@ -70,6 +70,34 @@ inline HexBeam hexBeam(int nx,
   return b;
 }
 
+/// The beam's hexahedra cut into 6 tetrahedra each around the diagonal 0-6 (Kuhn's decomposition,
+/// conforming between neighbours), positively oriented.
+inline std::vector<std::array<int, 4>> kuhnTetrahedra(const HexBeam& beam)
+{
+  static constexpr int Tets[6][4] = {
+    { 0, 1, 2, 6 }, { 0, 2, 3, 6 }, { 0, 3, 7, 6 }, { 0, 7, 4, 6 }, { 0, 4, 5, 6 }, { 0, 5, 1, 6 }
+  };
+  std::vector<std::array<int, 4>> tets;
+  for (const auto& c : beam.cells)
+  {
+    for (const auto& t : Tets)
+    {
+      std::array<int, 4> q{ c[std::size_t(t[0])], c[std::size_t(t[1])], c[std::size_t(t[2])],
+        c[std::size_t(t[3])] };
+      const auto& p = beam.nodes;
+      const Eigen::Vector3d a = p[std::size_t(q[1])] - p[std::size_t(q[0])],
+                            b = p[std::size_t(q[2])] - p[std::size_t(q[0])],
+                            d = p[std::size_t(q[3])] - p[std::size_t(q[0])];
+      if (a.dot(b.cross(d)) < 0)
+      {
+        std::swap(q[1], q[2]);
+      }
+      tets.push_back(q);
+    }
+  }
+  return tets;
+}
+
 /// An ellipsoid (icosphere of the given level scaled by the semi-axes).
 inline TriangleMesh ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& axes, int level)
 {
