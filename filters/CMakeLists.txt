@@ -12,6 +12,7 @@ add_library(gravida_filters
   phantom/PhantomImaging.cxx
   fat/FatBrush.cxx
   fat/DefaultFatMarks.cxx
+  fat/FatVolume.cxx
   fat/vtkGravidaFatBrush.cxx
   ImplicitSurfaceMesher.cxx
   PartitionMesher.cxx
@@ -80,7 +81,12 @@ target_include_directories(gravida_filters PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/reconstruction ${CMAKE_CURRENT_SOURCE_DIR}/registration
   ${CMAKE_CURRENT_SOURCE_DIR}/deformation ${CMAKE_CURRENT_SOURCE_DIR}/voxelization
   ${CMAKE_CURRENT_SOURCE_DIR}/fat)
+# TetGen (libtet1.5-dev): the fat layer's tetrahedra (fat/FatVolume.cxx), as a library
+# (TETLIBRARY: errors are thrown, not exit()).
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+find_library(TETGEN_LIBRARY tet REQUIRED)
 target_link_libraries(gravida_filters PUBLIC Eigen3::Eigen ${VTK_LIBRARIES}
-  PRIVATE nanoflann::nanoflann gravida_filters_cgal)
+  PRIVATE nanoflann::nanoflann gravida_filters_cgal ${TETGEN_LIBRARY})
+target_include_directories(gravida_filters PRIVATE ${TETGEN_INCLUDE_DIR})
 gravida_target_warnings(gravida_filters)
 vtk_module_autoinit(TARGETS gravida_filters MODULES ${VTK_LIBRARIES})

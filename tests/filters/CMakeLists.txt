@@ -59,8 +59,10 @@ gravida_add_gtest(gravida_voxelization_tests
   LIBS gravida_io gravida_filters)
 vtk_module_autoinit(TARGETS gravida_voxelization_tests MODULES ${VTK_LIBRARIES})
 
-# The fat layer's sculpting brush against its formula (flat skin, a sphere; a fraction of a second).
+# The fat layer: the sculpting brush against its formula (flat skin, a sphere), the tetrahedra
+# (TetGen) against the kernel's integral (a few seconds).
 gravida_add_gtest(gravida_fat_tests
   SOURCES fat/FatBrushTest.cxx fat/DefaultFatMarksTest.cxx fat/vtkGravidaFatBrushTest.cxx
+    fat/FatVolumeTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_fat_tests MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,360 @@
+#include "FatVolume.h"
+
+#define TETLIBRARY
+#include <tetgen.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <utility>
+
+namespace gravida
+{
+namespace
+{
+std::string tetgenReason(int code)
+{
+  switch (code)
+  {
+    case 1:
+      return "out of memory";
+    case 3:
+      return "the layer's surface intersects itself (a sculpted skin that folds over itself or "
+             "into the body)";
+    case 4:
+      return "a very small input feature (points closer than TetGen's tolerance)";
+    case 5:
+      return "two very close facets (the sculpted skin nearly touching another part of the skin)";
+    case 10:
+      return "an input error";
+    default:
+      return "an internal error (code " + std::to_string(code) + ")";
+  }
+}
+
+double signedVolumeAbout(const TriangleMesh& m, const Eigen::Vector3d& o)
+{
+  double v = 0;
+  for (const auto& t : m.triangles)
+  {
+    const Eigen::Vector3d a = m.points[std::size_t(t[0])] - o, b = m.points[std::size_t(t[1])] - o,
+                          c = m.points[std::size_t(t[2])] - o;
+    v += a.dot(b.cross(c));
+  }
+  return v / 6;
+}
+} // namespace
+
+void FatVolumeOptions::validate() const
+{
+  if (!(std::isfinite(minThickness) && minThickness >= 0))
+  {
+    throw std::invalid_argument("fat volume: min_thickness must be finite and >= 0 mm");
+  }
+  if (!(std::isfinite(radiusEdgeRatio) && radiusEdgeRatio > 1))
+  {
+    throw std::invalid_argument("fat volume: the radius-edge ratio bound must be > 1");
+  }
+  if (!(std::isfinite(minDihedralDegrees) && minDihedralDegrees >= 0 && minDihedralDegrees < 30))
+  {
+    throw std::invalid_argument("fat volume: the minimum dihedral angle must lie in [0, 30) deg");
+  }
+  if (!(std::isfinite(maxVolume) && maxVolume >= 0))
+  {
+    throw std::invalid_argument("fat volume: the largest tetrahedron volume must be >= 0 mm^3");
+  }
+}
+
+double volumeBetweenSkins(const TriangleMesh& inner, const TriangleMesh& outer)
+{
+  if (inner.points.size() != outer.points.size() || inner.triangles != outer.triangles)
+  {
+    throw std::invalid_argument("fat volume: the inner and outer skins differ in points or "
+                                "triangles (the outer must be the inner's points moved)");
+  }
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (const auto& p : inner.points)
+  {
+    o += p / double(inner.points.size());
+  }
+  return signedVolumeAbout(outer, o) - signedVolumeAbout(inner, o);
+}
+
+double tetrahedronMinDihedralDegrees(const std::array<Eigen::Vector3d, 4>& p)
+{
+  // Face normals (outward up to a common sign); the dihedral angle at the edge shared by faces i
+  // and j (i, j the vertices opposite them) is pi minus the angle between their normals.
+  std::array<Eigen::Vector3d, 4> n;
+  for (int i = 0; i < 4; ++i)
+  {
+    const auto& a = p[std::size_t((i + 1) % 4)];
+    const auto& b = p[std::size_t((i + 2) % 4)];
+    const auto& c = p[std::size_t((i + 3) % 4)];
+    Eigen::Vector3d v = (b - a).cross(c - a);
+    if (v.dot(p[std::size_t(i)] - a) > 0)
+    {
+      v = -v; // outward: away from the opposite vertex
+    }
+    const double len = v.norm();
+    if (!(len > 0))
+    {
+      return 0;
+    }
+    n[std::size_t(i)] = v / len;
+  }
+  double smallest = 180;
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int j = i + 1; j < 4; ++j)
+    {
+      const double c = std::clamp(-n[std::size_t(i)].dot(n[std::size_t(j)]), -1.0, 1.0);
+      smallest = std::min(smallest, std::acos(c) * 180 / M_PI);
+    }
+  }
+  return smallest;
+}
+
+double tetrahedronRadiusEdgeRatio(const std::array<Eigen::Vector3d, 4>& p)
+{
+  const Eigen::Vector3d a = p[1] - p[0], b = p[2] - p[0], c = p[3] - p[0];
+  const double det = 2 * a.dot(b.cross(c));
+  double shortest = std::min({ a.norm(), b.norm(), c.norm(), (p[2] - p[1]).norm(),
+    (p[3] - p[1]).norm(), (p[3] - p[2]).norm() });
+  if (!(std::abs(det) > 0) || !(shortest > 0))
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  const Eigen::Vector3d centre =
+    (a.squaredNorm() * b.cross(c) + b.squaredNorm() * c.cross(a) + c.squaredNorm() * a.cross(b)) /
+    det;
+  return centre.norm() / shortest;
+}
+
+FatVolume buildFatVolume(const TriangleMesh& inner,
+  const TriangleMesh& outer,
+  const FatVolumeOptions& options)
+{
+  options.validate();
+  if (inner.points.size() != outer.points.size() || inner.triangles != outer.triangles)
+  {
+    throw std::invalid_argument("fat volume: the inner and outer skins differ in points or "
+                                "triangles (the outer must be the inner's points moved)");
+  }
+  const std::size_t n = inner.points.size();
+  for (const auto& t : inner.triangles)
+  {
+    for (int v : t)
+    {
+      if (v < 0 || std::size_t(v) >= n)
+      {
+        throw std::invalid_argument("fat volume: a triangle names point " + std::to_string(v) +
+                                    " of " + std::to_string(n));
+      }
+    }
+  }
+  std::vector<char> thick(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double t = (outer.points[i] - inner.points[i]).norm();
+    if (!std::isfinite(t))
+    {
+      throw std::invalid_argument(
+        "fat volume: point " + std::to_string(i) + " of a skin is not finite");
+    }
+    thick[i] = t > options.minThickness;
+  }
+  // The layer's triangles and nodes: inner node for every vertex of a layer triangle, an outer
+  // node for the thick ones.
+  FatVolume out;
+  out.innerNode.assign(n, -1);
+  out.outerNode.assign(n, -1);
+  std::vector<std::array<int, 3>> layer;
+  for (const auto& t : inner.triangles)
+  {
+    if (thick[std::size_t(t[0])] || thick[std::size_t(t[1])] || thick[std::size_t(t[2])])
+    {
+      layer.push_back(t);
+    }
+  }
+  if (layer.empty())
+  {
+    return out;
+  }
+  for (const auto& t : layer)
+  {
+    for (int v : t)
+    {
+      if (out.innerNode[std::size_t(v)] < 0)
+      {
+        out.innerNode[std::size_t(v)] = int(out.points.size());
+        out.points.push_back(inner.points[std::size_t(v)]);
+        out.surface.push_back(1);
+      }
+    }
+  }
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    if (out.innerNode[v] >= 0)
+    {
+      if (thick[v])
+      {
+        out.outerNode[v] = int(out.points.size());
+        out.points.push_back(outer.points[v]);
+        out.surface.push_back(2);
+      }
+      else
+      {
+        out.outerNode[v] = out.innerNode[v];
+      }
+    }
+  }
+  // Facets: the inner sheet reversed (its triangles face the body, away from the fat), the outer
+  // sheet as given, and a wall where a layer edge is used once and is not closed by shared points.
+  std::vector<std::array<int, 3>> facets;
+  std::map<std::pair<int, int>, int> edgeUse;
+  for (const auto& t : layer)
+  {
+    const int i0 = out.innerNode[std::size_t(t[0])], i1 = out.innerNode[std::size_t(t[1])],
+              i2 = out.innerNode[std::size_t(t[2])];
+    const int o0 = out.outerNode[std::size_t(t[0])], o1 = out.outerNode[std::size_t(t[1])],
+              o2 = out.outerNode[std::size_t(t[2])];
+    facets.push_back({ i0, i2, i1 });
+    facets.push_back({ o0, o1, o2 });
+    for (int k = 0; k < 3; ++k)
+    {
+      int a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+      ++edgeUse[{ std::min(a, b), std::max(a, b) }];
+    }
+  }
+  for (const auto& t : layer)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+      if (edgeUse[{ std::min(a, b), std::max(a, b) }] != 1 ||
+          (!thick[std::size_t(a)] && !thick[std::size_t(b)]))
+      {
+        continue;
+      }
+      const int ia = out.innerNode[std::size_t(a)], ib = out.innerNode[std::size_t(b)];
+      const int oa = out.outerNode[std::size_t(a)], ob = out.outerNode[std::size_t(b)];
+      if (oa != ia)
+      {
+        facets.push_back({ ia, oa, ob });
+      }
+      if (ob != ib)
+      {
+        facets.push_back({ ia, ob, ib });
+      }
+    }
+  }
+  out.enclosedVolume = 0;
+  {
+    Eigen::Vector3d o = Eigen::Vector3d::Zero();
+    for (const auto& p : out.points)
+    {
+      o += p / double(out.points.size());
+    }
+    for (const auto& f : facets)
+    {
+      out.enclosedVolume += (out.points[std::size_t(f[0])] - o)
+                              .dot((out.points[std::size_t(f[1])] - o)
+                                     .cross(out.points[std::size_t(f[2])] - o)) /
+                            6;
+    }
+  }
+
+  tetgenio in, result;
+  in.firstnumber = 0;
+  in.numberofpoints = int(out.points.size());
+  in.pointlist = new REAL[3 * out.points.size()];
+  for (std::size_t i = 0; i < out.points.size(); ++i)
+  {
+    for (int d = 0; d < 3; ++d)
+    {
+      in.pointlist[3 * i + std::size_t(d)] = out.points[i][d];
+    }
+  }
+  in.numberoffacets = int(facets.size());
+  in.facetlist = new tetgenio::facet[facets.size()];
+  in.facetmarkerlist = new int[facets.size()];
+  for (std::size_t i = 0; i < facets.size(); ++i)
+  {
+    tetgenio::facet& f = in.facetlist[i];
+    f.numberofpolygons = 1;
+    f.polygonlist = new tetgenio::polygon[1];
+    f.numberofholes = 0;
+    f.holelist = nullptr;
+    f.polygonlist[0].numberofvertices = 3;
+    f.polygonlist[0].vertexlist = new int[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      f.polygonlist[0].vertexlist[k] = facets[i][std::size_t(k)];
+    }
+    in.facetmarkerlist[i] = 1;
+  }
+  // p: a piecewise linear complex; Y: keep the boundary as given; q: quality refinement; z: from
+  // 0; J: keep every input point (indices stay); Q: quiet.
+  char switches[128];
+  std::snprintf(switches,
+    sizeof(switches),
+    "pYzJQq%.6g/%.6g%s",
+    options.radiusEdgeRatio,
+    options.minDihedralDegrees,
+    options.maxVolume > 0 ? ("a" + std::to_string(options.maxVolume)).c_str() : "");
+  try
+  {
+    tetrahedralize(switches, &in, &result);
+  }
+  catch (int code)
+  {
+    throw FatVolumeError("TetGen could not mesh the fat layer: " + tetgenReason(code));
+  }
+  if (result.numberofpoints < in.numberofpoints || result.numberofcorners != 4)
+  {
+    throw FatVolumeError("TetGen returned fewer points than it was given (" +
+                         std::to_string(result.numberofpoints) + " < " +
+                         std::to_string(in.numberofpoints) + ")");
+  }
+  for (int i = in.numberofpoints; i < result.numberofpoints; ++i)
+  {
+    out.points.emplace_back(result.pointlist[3 * i], result.pointlist[3 * i + 1],
+      result.pointlist[3 * i + 2]);
+    out.surface.push_back(0);
+  }
+  out.steinerPoints = std::size_t(result.numberofpoints - in.numberofpoints);
+  out.tetrahedra.resize(std::size_t(result.numberoftetrahedra));
+  out.minDihedralDegrees = 180;
+  out.maxRadiusEdgeRatio = 0;
+  out.tetrahedraVolume = 0;
+  for (std::size_t e = 0; e < out.tetrahedra.size(); ++e)
+  {
+    auto& t = out.tetrahedra[e];
+    for (int k = 0; k < 4; ++k)
+    {
+      t[std::size_t(k)] = result.tetrahedronlist[4 * e + std::size_t(k)];
+    }
+    std::array<Eigen::Vector3d, 4> p;
+    for (int k = 0; k < 4; ++k)
+    {
+      p[std::size_t(k)] = out.points[std::size_t(t[std::size_t(k)])];
+    }
+    double v = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0])) / 6;
+    if (v < 0)
+    {
+      std::swap(t[1], t[2]);
+      std::swap(p[1], p[2]);
+      v = -v;
+    }
+    out.tetrahedraVolume += v;
+    out.minDihedralDegrees = std::min(out.minDihedralDegrees, tetrahedronMinDihedralDegrees(p));
+    out.maxRadiusEdgeRatio = std::max(out.maxRadiusEdgeRatio, tetrahedronRadiusEdgeRatio(p));
+  }
+  return out;
+}
+
+} // namespace gravida

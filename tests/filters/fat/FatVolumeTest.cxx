@@ -1,0 +1,188 @@
+// The fat layer's tetrahedra (TetGen) against independent truth: on flat skin one brush
+// application adds the kernel's integral alpha pi h^2 / 7, and the tetrahedra hold that volume
+// within 1 %; on a closed skin (a sphere) they hold the volume between the two skins (the
+// divergence theorem on the skins, not on the tetrahedra); the surfaces are kept node for node (no
+// Steiner point on either: every boundary face of the tetrahedra is an input triangle); a skin
+// without fat gives no layer; mismatched skins are refused.
+#include "FatBrush.h"
+#include "FatSupport.h"
+#include "FatVolume.h"
+
+#include "AnalyticMeshes.h"
+
+#include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+using namespace gravida;
+using gravida::testing::flatSkin;
+using gravida::testing::icosphere;
+
+namespace
+{
+// The faces used by one tetrahedron only (the boundary of the tetrahedral mesh), sorted nodes.
+std::vector<std::array<int, 3>> boundaryFaces(const FatVolume& v)
+{
+  std::map<std::array<int, 3>, int> use;
+  for (const auto& t : v.tetrahedra)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      std::array<int, 3> f{ t[std::size_t((k + 1) % 4)], t[std::size_t((k + 2) % 4)],
+        t[std::size_t((k + 3) % 4)] };
+      std::sort(f.begin(), f.end());
+      ++use[f];
+    }
+  }
+  std::vector<std::array<int, 3>> faces;
+  for (const auto& [f, n] : use)
+  {
+    if (n == 1)
+    {
+      faces.push_back(f);
+    }
+  }
+  return faces;
+}
+
+// The layer's surface triangles as the skins give them, in node numbers (sorted), without the
+// degenerate ones.
+std::set<std::array<int, 3>> skinFaces(const TriangleMesh& skin, const FatVolume& v)
+{
+  std::set<std::array<int, 3>> faces;
+  for (const auto& t : skin.triangles)
+  {
+    for (const auto* map : { &v.innerNode, &v.outerNode })
+    {
+      std::array<int, 3> f{ (*map)[std::size_t(t[0])], (*map)[std::size_t(t[1])],
+        (*map)[std::size_t(t[2])] };
+      if (f[0] < 0 || f[1] < 0 || f[2] < 0)
+      {
+        continue;
+      }
+      std::sort(f.begin(), f.end());
+      faces.insert(f);
+    }
+  }
+  return faces;
+}
+} // namespace
+
+TEST(FatVolume, OneApplicationOnFlatSkinHoldsTheKernelsIntegral)
+{
+  const double h = 30, alpha = 8;
+  const TriangleMesh skin = flatSkin(50, 2);
+  FatSculpture s(skin);
+  s.apply({ 0, 0, 0 }, h, alpha);
+  const FatVolume v = buildFatVolume(skin, s.sculpted());
+  ASSERT_FALSE(v.empty());
+  const double integral = alpha * M_PI * h * h / 7;
+  EXPECT_NEAR(v.tetrahedraVolume, integral, 0.01 * integral);
+  EXPECT_NEAR(volumeBetweenSkins(skin, s.sculpted()), integral, 0.01 * integral);
+  EXPECT_NEAR(v.tetrahedraVolume, v.enclosedVolume, 1e-9 * integral);
+  EXPECT_GT(v.minDihedralDegrees, 0.0);
+  EXPECT_LT(v.minDihedralDegrees, 70.6); // the regular tetrahedron's is 70.53 deg
+  EXPECT_GE(v.maxRadiusEdgeRatio, 0.6);
+  std::printf("flat skin, h %.0f alpha %.0f: %zu tetrahedra, %zu Steiner points, %.1f mm^3 of "
+              "%.1f; min dihedral %.2f deg, max radius-edge %.2f\n",
+    h,
+    alpha,
+    v.tetrahedra.size(),
+    v.steinerPoints,
+    v.tetrahedraVolume,
+    integral,
+    v.minDihedralDegrees,
+    v.maxRadiusEdgeRatio);
+}
+
+TEST(FatVolume, TheSkinsAreKeptNodeForNodeWithoutSteinerPoints)
+{
+  const TriangleMesh skin = flatSkin(40, 2);
+  FatSculpture s(skin);
+  s.apply(FatStroke{ { { -10, 0, 0 }, { 0, 0, 0 }, { 10, 5, 0 } }, 20, 6 });
+  const FatVolume v = buildFatVolume(skin, s.sculpted());
+  ASSERT_FALSE(v.empty());
+  std::size_t innerNodes = 0, outerNodes = 0;
+  for (std::size_t i = 0; i < skin.points.size(); ++i)
+  {
+    if (v.innerNode[i] >= 0)
+    {
+      ++innerNodes;
+      EXPECT_EQ(v.points[std::size_t(v.innerNode[i])], skin.points[i]);
+      if (v.outerNode[i] != v.innerNode[i])
+      {
+        ++outerNodes;
+        EXPECT_EQ(v.points[std::size_t(v.outerNode[i])], s.sculpted().points[i]);
+      }
+    }
+  }
+  EXPECT_EQ(v.points.size(), innerNodes + outerNodes + v.steinerPoints);
+  // Every boundary face of the tetrahedra is a triangle of one of the skins: nothing was split.
+  const auto faces = boundaryFaces(v);
+  const auto given = skinFaces(skin, v);
+  EXPECT_EQ(faces.size(), given.size());
+  for (const auto& f : faces)
+  {
+    EXPECT_TRUE(given.count(f)) << f[0] << " " << f[1] << " " << f[2];
+    for (int k : f)
+    {
+      EXPECT_NE(v.surface[std::size_t(k)], 0) << "a Steiner point on the surface";
+    }
+  }
+  for (const auto& t : v.tetrahedra)
+  {
+    const auto& p = v.points;
+    EXPECT_GT((p[std::size_t(t[1])] - p[std::size_t(t[0])])
+                .dot((p[std::size_t(t[2])] - p[std::size_t(t[0])])
+                       .cross(p[std::size_t(t[3])] - p[std::size_t(t[0])])),
+      0.0);
+  }
+}
+
+TEST(FatVolume, OnAClosedSkinTheTetrahedraHoldTheVolumeBetweenTheSkins)
+{
+  const TriangleMesh skin = icosphere(100.0, 5);
+  FatSculpture s(skin);
+  s.apply(FatStroke{ { { 0, -100, 0 }, { 0, -95, 30 } }, 40, 10 });
+  s.apply(FatStroke{ { { 100, 0, 0 } }, 25, 5 });
+  const double between = volumeBetweenSkins(skin, s.sculpted());
+  ASSERT_GT(between, 1000.0);
+  const FatVolume v = buildFatVolume(skin, s.sculpted());
+  EXPECT_NEAR(v.tetrahedraVolume, between, 0.01 * between);
+}
+
+TEST(FatVolume, NoFatGivesNoLayerAndMismatchedSkinsAreRefused)
+{
+  const TriangleMesh skin = flatSkin(20, 2);
+  EXPECT_TRUE(buildFatVolume(skin, skin).empty());
+  TriangleMesh other = skin;
+  other.points.pop_back();
+  EXPECT_THROW(buildFatVolume(skin, other), std::invalid_argument);
+  other = skin;
+  std::swap(other.triangles[0][0], other.triangles[0][1]);
+  EXPECT_THROW(buildFatVolume(skin, other), std::invalid_argument);
+  FatVolumeOptions bad;
+  bad.radiusEdgeRatio = 0.5;
+  EXPECT_THROW(buildFatVolume(skin, skin, bad), std::invalid_argument);
+}
+
+TEST(FatVolume, QualityMeasuresOfKnownTetrahedra)
+{
+  const double s = 1 / std::sqrt(2.0);
+  const std::array<Eigen::Vector3d, 4> regular{ Eigen::Vector3d(1, 0, -s),
+    Eigen::Vector3d(-1, 0, -s), Eigen::Vector3d(0, 1, s), Eigen::Vector3d(0, -1, s) };
+  EXPECT_NEAR(tetrahedronMinDihedralDegrees(regular), std::acos(1.0 / 3) * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(tetrahedronRadiusEdgeRatio(regular), std::sqrt(6.0) / 4, 1e-12);
+  // The corner of a cube: dihedral angles 90, 90, 90 and three of acos(1/sqrt(3)) = 54.7 deg;
+  // circumradius sqrt(3)/2, shortest edge 1.
+  const std::array<Eigen::Vector3d, 4> corner{ Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0),
+    Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1) };
+  EXPECT_NEAR(
+    tetrahedronMinDihedralDegrees(corner), std::acos(1 / std::sqrt(3.0)) * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(tetrahedronRadiusEdgeRatio(corner), std::sqrt(3.0) / 2, 1e-12);
+}
