@@ -13,6 +13,7 @@ add_library(gravida_filters
   fat/FatBrush.cxx
   fat/DefaultFatMarks.cxx
   fat/FatVolume.cxx
+  fat/FatSettling.cxx
   fat/vtkGravidaFatBrush.cxx
   ImplicitSurfaceMesher.cxx
   PartitionMesher.cxx

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace gravida
@@ -15,38 +16,43 @@ namespace gravida
 
 /// Greedy colouring: no two cells of a colour share a node. Returns the cells ordered by colour
 /// (`order`) and where each colour starts (`start`, one more than the colours). Throws
-/// std::invalid_argument when a node is shared by more than 63 cells of distinct colours.
+/// std::invalid_argument when more than 256 colours would be needed.
 template<std::size_t N>
 void colourCells(const std::vector<std::array<int, N>>& cells,
   std::size_t nodes,
   std::vector<int>& order,
   std::vector<int>& start)
 {
-  std::vector<std::uint64_t> used(nodes, 0); // colours already taken around each node
+  // The colours already taken around each node, as bits (up to 64 Words).
+  constexpr int Words = 4;
+  std::vector<std::array<std::uint64_t, Words>> used(nodes, std::array<std::uint64_t, Words>{});
   std::vector<int> colour(cells.size(), 0);
   int colours = 0;
   for (std::size_t e = 0; e < cells.size(); ++e)
   {
-    std::uint64_t taken = 0;
+    std::array<std::uint64_t, Words> taken{};
     for (int n : cells[e])
     {
-      taken |= used[std::size_t(n)];
+      for (int w = 0; w < Words; ++w)
+      {
+        taken[std::size_t(w)] |= used[std::size_t(n)][std::size_t(w)];
+      }
     }
     int c = 0;
-    while (c < 64 && (taken >> c & 1))
+    while (c < 64 * Words && (taken[std::size_t(c / 64)] >> (c % 64) & 1))
     {
       ++c;
     }
-    if (c == 64)
+    if (c == 64 * Words)
     {
-      throw std::invalid_argument(
-        "finite-element mesh: a node is shared by more cells than 64 colours can separate");
+      throw std::invalid_argument("finite-element mesh: a node is shared by more cells than " +
+                                  std::to_string(64 * Words) + " colours can separate");
     }
     colour[e] = c;
     colours = std::max(colours, c + 1);
     for (int n : cells[e])
     {
-      used[std::size_t(n)] |= std::uint64_t(1) << c;
+      used[std::size_t(n)][std::size_t(c / 64)] |= std::uint64_t(1) << (c % 64);
     }
   }
   start.assign(std::size_t(colours) + 1, 0);

@@ -63,6 +63,6 @@ vtk_module_autoinit(TARGETS gravida_voxelization_tests MODULES ${VTK_LIBRARIES})
 # (TetGen) against the kernel's integral (a few seconds).
 gravida_add_gtest(gravida_fat_tests
   SOURCES fat/FatBrushTest.cxx fat/DefaultFatMarksTest.cxx fat/vtkGravidaFatBrushTest.cxx
-    fat/FatVolumeTest.cxx
+    fat/FatVolumeTest.cxx fat/FatSettlingTest.cxx
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_fat_tests MODULES ${VTK_LIBRARIES})
