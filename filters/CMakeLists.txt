@@ -14,6 +14,7 @@ add_library(gravida_filters
   fat/DefaultFatMarks.cxx
   fat/FatVolume.cxx
   fat/FatSettling.cxx
+  fat/FatLayer.cxx
   fat/vtkGravidaFatBrush.cxx
   ImplicitSurfaceMesher.cxx
   PartitionMesher.cxx

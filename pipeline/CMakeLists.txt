@@ -9,6 +9,7 @@ add_library(gravida_pipeline
   ReconstructCommand.cxx
   RegisterCommand.cxx
   SimulateCommand.cxx
+  FatCommand.cxx
   SnapshotCommand.cxx
   VoxelizeCommand.cxx
   MeshRender.cxx

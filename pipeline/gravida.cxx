@@ -3,6 +3,7 @@
 #include "ConvertCommand.h"
 #include "DielectricCommand.h"
 #include "EmbedCommand.h"
+#include "FatCommand.h"
 #include "InfoCommand.h"
 #include "PhantomCommand.h"
 #include "ReconstructCommand.h"
@@ -234,6 +235,33 @@ int main(int argc, char** argv)
   simulate->add_flag("--no-render", simNoRender, "Skip simulate.png");
   simulate->add_option("-o,--output", simOut, "Output folder")->required();
 
+  // fat
+  auto* fat = app.add_subcommand("fat",
+    "Sculpt a fat layer on a model's skin (Wendland brush strokes, no-fat marks), tetrahedralise "
+    "it (TetGen) and, with --settle, let it settle under gravity (corotational tetrahedral FEM)");
+  gravida::FatJob fatJob;
+  std::string fatModel, fatStrokes, fatNoFat, fatPosture, fatOut;
+  bool fatNoRender = false;
+  fat->add_option("MODEL_DIR", fatModel, "Model folder (gravida embed or simulate output)")->required();
+  fat->add_option("--strokes", fatStrokes, "Brush strokes, JSON (docs/fat.md)")->required();
+  fat->add_option("--no-fat", fatNoFat,
+    "No-fat marks: a JSON file, default (the built-in body's linea alba, inguinal and "
+    "inframammary folds; the default for the built-in body) or none");
+  fat->add_option("--posture", fatPosture,
+    "Gravity's posture: standing (down is -z) or supine (down is +y); default: the model's own")
+    ->check(CLI::IsMember({ "standing", "supine" }));
+  fat->add_flag("--settle", fatJob.options.settle, "Let the layer settle under gravity");
+  fat->add_option("--young", fatJob.options.settling.material.youngModulus,
+    "Young's modulus of fat, kPa (default 3.25, Samani et al. 2007)");
+  fat->add_option("--poisson", fatJob.options.settling.material.poissonRatio,
+    "Poisson ratio of fat, in [0, 0.5) (default 0.45)");
+  fat->add_option("--max-tet-volume", fatJob.options.volume.maxVolume,
+    "Largest tetrahedron, mm^3 (TetGen -a; default: the quality bound decides)");
+  fat->add_option("--radius-edge", fatJob.options.volume.radiusEdgeRatio,
+    "TetGen's radius-edge ratio bound, > 1 (default 2)");
+  fat->add_flag("--no-render", fatNoRender, "Skip fat.png");
+  fat->add_option("-o,--output", fatOut, "Output folder")->required();
+
   // reconstruct
   auto* recon = app.add_subcommand(
     "reconstruct", "Smooth closed meshes of every tissue of a label map (MLS point set surfaces)");
@@ -416,6 +444,19 @@ int main(int argc, char** argv)
       simJob.outputFolder = simOut;
       gravida::TerminalProgress bar(quiet);
       gravida::runSimulateJob(simJob, std::cout, bar.callback("simulate"));
+    }
+    else if (fat->parsed())
+    {
+      fatJob.modelFolder = fatModel;
+      fatJob.strokes = fatStrokes;
+      fatJob.noFat = fatNoFat;
+      if (!fatPosture.empty())
+        fatJob.posture =
+          fatPosture == "supine" ? gravida::Posture::Supine : gravida::Posture::Standing;
+      fatJob.render = !fatNoRender;
+      fatJob.outputFolder = fatOut;
+      gravida::TerminalProgress bar(quiet);
+      gravida::runFatJob(fatJob, std::cout, bar.callback("fat"));
     }
     else if (recon->parsed())
     {

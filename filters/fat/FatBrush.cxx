@@ -169,6 +169,25 @@ std::size_t FatSculpture::apply(const Eigen::Vector3d& q, double radius, double 
   std::vector<std::pair<std::size_t, double>> found;
   d.index->withinRadius(centre, radius + d.largestLift, found);
   std::sort(found.begin(), found.end());
+  // The brush's direction: the kernel-weighted mean of the sculpted skin's normals under it (the
+  // area normal of sculpting tools). Each vertex's own normal would fold the skin wherever its
+  // triangles are slivers (vertices a fraction of a millimetre apart, as isosurface meshes have):
+  // lifted by millimetres along normals a few degrees apart, they cross. One direction per
+  // application cannot fold for depth < h / 2.1 (the map p -> p + alpha w n has Jacobian
+  // determinant 1 + alpha n . grad w >= 1 - 2.1 alpha / h); on flat skin, and at the centre of a
+  // symmetric patch, it is each vertex's normal.
+  Vec direction = Vec::Zero();
+  for (const auto& [i, unused] : found)
+  {
+    (void)unused;
+    direction +=
+      wendlandKernel((d.sculpted.points[i] - centre).norm(), radius) * d.normals[i];
+  }
+  if (!(direction.norm() > 0))
+  {
+    return 0;
+  }
+  direction.normalize();
   // Every new position from the state before this application, then written.
   std::vector<std::pair<std::size_t, Vec>> moves;
   moves.reserve(found.size());
@@ -185,7 +204,7 @@ std::size_t FatSculpture::apply(const Eigen::Vector3d& q, double radius, double 
     {
       continue;
     }
-    Vec next = p + depth * w * d.normals[i];
+    Vec next = p + depth * w * direction;
     const Vec& p0 = d.original.points[i];
     if ((next - p0).dot(d.normals0[i]) <= 0)
     {

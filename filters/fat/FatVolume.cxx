@@ -1,5 +1,7 @@
 #include "FatVolume.h"
 
+#include "MeshSelfIntersection.h"
+
 #define TETLIBRARY
 #include <tetgen.h>
 
@@ -306,6 +308,24 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     options.radiusEdgeRatio,
     options.minDihedralDegrees,
     options.maxVolume > 0 ? ("a" + std::to_string(options.maxVolume)).c_str() : "");
+  // TetGen 1.5 frees its memory twice when it meets crossing facets (a crash, not an error), so
+  // the layer's own sheets are checked first: the sculpted skin's triangles over the layer must
+  // not cross one another more than the original skin's do.
+  {
+    TriangleMesh sheetOuter, sheetInner;
+    sheetOuter.points = outer.points;
+    sheetInner.points = inner.points;
+    sheetOuter.triangles = sheetInner.triangles = layer;
+    const SelfIntersectionReport o = selfIntersections(sheetOuter);
+    const SelfIntersectionReport i = selfIntersections(sheetInner);
+    if (o.checked && o.pairs > i.pairs)
+    {
+      throw FatVolumeError("the sculpted skin folds over itself: " +
+                           std::to_string(o.pairs - i.pairs) +
+                           " pairs of its triangles cross (a stroke too deep for the skin's "
+                           "curvature there); use a smaller depth or a larger radius");
+    }
+  }
   try
   {
     tetrahedralize(switches, &in, &result);

@@ -6,6 +6,7 @@
 #include "CliRun.h"
 #include "IOError.h"
 #include "MeshIO.h"
+#include "ModelFixtures.h"
 #include "ModelFolder.h"
 #include "TestSupport.h"
 #include "TriangleMeshDistance.h"
@@ -23,6 +24,8 @@
 namespace fs = std::filesystem;
 using namespace gravida;
 using gravida::testing::gravidaRun;
+using gravida::testing::model12;
+using gravida::testing::standing12;
 
 namespace
 {
@@ -37,32 +40,6 @@ nlohmann::json readJson(const fs::path& file)
   return nlohmann::json::parse(in);
 }
 
-// The 12 WA unit (its exact surfaces) placed into the built-in body, made once.
-const fs::path& model12()
-{
-  static const fs::path dir = []
-  {
-    const fs::path ufu = scratch("us12"), model = scratch("model12");
-    auto r = gravidaRun("phantom --ga 12 --modality us -o " + ufu.string());
-    EXPECT_EQ(r.code, 0) << r.err;
-    r = gravidaRun("embed --no-render --ufu " + ufu.string() + " -o " + model.string());
-    EXPECT_EQ(r.code, 0) << r.err << r.out;
-    return model;
-  }();
-  return dir;
-}
-
-const fs::path& standing12()
-{
-  static const fs::path dir = []
-  {
-    const fs::path out = scratch("standing12");
-    const auto r = gravidaRun("simulate " + model12().string() + " --frames 4 -o " + out.string());
-    EXPECT_EQ(r.code, 0) << r.err << r.out;
-    return out;
-  }();
-  return dir;
-}
 } // namespace
 
 TEST(Simulate, ThroughBoneTurnsTheFullAngleAndWarns)

@@ -1,5 +1,6 @@
 // The fat brush against its formula (seed 000 eq. (1)-(2)): on flat skin the displacement is
-// alpha * w(r) along the normal at every vertex, the centre moves by exactly alpha, nothing moves
+// alpha * w(r) along the normal at every vertex (the brush's direction, the kernel-weighted mean of
+// the normals under it, is the normal there), the centre moves by exactly alpha, nothing moves
 // beyond the radius, and one application adds the kernel's integral alpha * pi * h^2 / 7; fat is
 // never removed below the original skin; no-fat marks never move; the normals are the sculpted
 // skin's between applications; a replay gives the same bits.
@@ -93,15 +94,25 @@ TEST(FatBrush, NormalsAreTheSculptedSkinsBetweenApplications)
   const Vec analytic = Vec(-slope, 0, 1).normalized();
   const Vec n = s.normals()[v];
   EXPECT_GT(n.dot(analytic), std::cos(0.5 * M_PI / 180)) << n.transpose();
-  // The second application moves each vertex along its normal after the first.
+  // The second application, on the slope, moves the skin along the brush's direction, the
+  // kernel-weighted mean of the normals after the first: tilted outward, not straight up.
   const TriangleMesh first = s.sculpted();
   const std::vector<Vec> normals = s.normals();
-  const Vec centre = first.points[50 * 101 + 50];
-  s.apply(Vec(0, 0, 1), h, alpha);
-  const Vec step = s.sculpted().points[v] - first.points[v];
-  const Vec expected = alpha * wendlandKernel((first.points[v] - centre).norm(), h) * normals[v];
-  EXPECT_LT((step - expected).norm(), 1e-12);
-  EXPECT_GT(step.x(), 0.1); // outward along the slope, not straight up
+  const Vec centre = first.points[v];
+  Vec direction = Vec::Zero();
+  for (std::size_t i = 0; i < first.points.size(); ++i)
+  {
+    direction += wendlandKernel((first.points[i] - centre).norm(), h) * normals[i];
+  }
+  direction.normalize();
+  s.apply(Vec(10, 0, 0), h, alpha);
+  for (std::size_t i : { v, std::size_t(50 * 101 + 65), std::size_t(55 * 101 + 60) })
+  {
+    const Vec step = s.sculpted().points[i] - first.points[i];
+    const Vec expected = alpha * wendlandKernel((first.points[i] - centre).norm(), h) * direction;
+    EXPECT_LT((step - expected).norm(), 1e-12) << i;
+  }
+  EXPECT_GT(direction.x(), 0.1); // outward along the slope
 }
 
 TEST(FatBrush, RemovingNeverGoesBelowTheOriginalSkin)
@@ -176,7 +187,11 @@ TEST(FatBrush, OnASphereTheCentreMovesAlongItsNormalByTheDepth)
   const Vec n0 = s.normals()[c];
   EXPECT_GT(n0.dot(ball.points[c].normalized()), 0.9999);
   s.apply(q, 40, 7);
-  EXPECT_LT((s.sculpted().points[c] - (ball.points[c] + 7 * n0)).norm(), 1e-12);
+  // By exactly the depth, along the brush's direction: the centre's normal within 0.25 degree
+  // (the icosphere's patch is nearly symmetric about it).
+  const Vec step = s.sculpted().points[c] - ball.points[c];
+  EXPECT_NEAR(step.norm(), 7, 1e-12);
+  EXPECT_GT(step.normalized().dot(n0), std::cos(0.25 * M_PI / 180));
 }
 
 TEST(FatBrush, AReplayGivesTheSameBits)

@@ -186,3 +186,30 @@ TEST(FatVolume, QualityMeasuresOfKnownTetrahedra)
     tetrahedronMinDihedralDegrees(corner), std::acos(1 / std::sqrt(3.0)) * 180 / M_PI, 1e-9);
   EXPECT_NEAR(tetrahedronRadiusEdgeRatio(corner), std::sqrt(3.0) / 2, 1e-12);
 }
+
+TEST(FatVolume, ASculptedSkinThatFoldsIsRefusedWithAReason)
+{
+  // A uniform 3 mm layer over a patch, one of its outer vertices dragged 5 mm sideways across
+  // its neighbours: the outer sheet crosses itself (TetGen 1.5 would crash on it).
+  const TriangleMesh skin = flatSkin(20, 2);
+  TriangleMesh outer = skin;
+  for (auto& p : outer.points)
+  {
+    if (p.head<2>().norm() < 12)
+    {
+      p.z() += 3;
+    }
+  }
+  const std::size_t centre = 10 * 21 + 10;
+  ASSERT_EQ(skin.points[centre], Eigen::Vector3d(0, 0, 0));
+  outer.points[centre].x() += 5;
+  try
+  {
+    buildFatVolume(skin, outer);
+    FAIL() << "a folded skin was meshed";
+  }
+  catch (const FatVolumeError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("folds over itself"), std::string::npos) << e.what();
+  }
+}

@@ -1,0 +1,58 @@
+// The fat stage as one library call (seed 000 sections 3.3-3.4), what `gravida fat` and the
+// workstation run: the strokes sculpted on the skin with the no-fat marks held (FatBrush.h), the
+// layer between the original and the sculpted skin tetrahedralised (FatVolume.h) and, on request,
+// settled under gravity (FatSettling.h). Plain data in, plain data out.
+#pragma once
+
+#include "FatBrush.h"
+#include "FatSettling.h"
+#include "FatVolume.h"
+#include "Progress.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gravida
+{
+
+struct FatLayerOptions
+{
+  /// mm: how far from a no-fat line a vertex is held (0: half the mean edge length).
+  double markReach = 0;
+  FatVolumeOptions volume;
+  bool settle = false;
+  FatSettleOptions settling;
+};
+
+struct FatLayerResult
+{
+  TriangleMesh inner; ///< the original skin
+  TriangleMesh outer; ///< the sculpted skin (settled when asked): the same points moved
+  std::vector<double> thickness;  ///< per skin vertex, |outer - inner| (mm)
+  std::vector<std::uint8_t> noFat; ///< per skin vertex
+  FatVolume volume;                ///< the tetrahedra at rest (the sculpted shape)
+  std::vector<Eigen::Vector3d> points; ///< the tetrahedra's nodes, settled when asked
+  std::optional<FatSettleResult> settled;
+  double betweenVolume = 0; ///< mm^3, the volume between the skins before settling
+  std::size_t applications = 0, markedVertices = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Thrown for a stroke point farther from the skin than the stroke's radius, naming it
+/// ("strokes[1].points[4]").
+class FatStrokeError : public std::invalid_argument
+{
+public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Runs the stage on `skin`. Throws FatStrokeError, std::invalid_argument (bad options, a bad
+/// skin), FatVolumeError (TetGen), SimulationDiverged.
+FatLayerResult buildFatLayer(const TriangleMesh& skin,
+  const std::vector<FatStroke>& strokes,
+  const NoFatMarks& marks,
+  const FatLayerOptions& options = {},
+  const ProgressCallback& progress = {});
+
+} // namespace gravida

@@ -1,0 +1,393 @@
+#include "FatCommand.h"
+
+#include "AtomicFile.h"
+#include "DefaultFatMarks.h"
+#include "FatStrokesIO.h"
+#include "IOError.h"
+#include "JsonReport.h"
+#include "MeshIO.h"
+#include "MeshRender.h"
+#include "ModelFolder.h"
+#include "VolumeMeshIO.h"
+#include "VtkMeshConversion.h"
+#include "WomanBody.h"
+
+#include <nlohmann/json.hpp>
+
+#include <vtkPolyData.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <ostream>
+
+namespace gravida
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+std::optional<nlohmann::json> readJsonIfThere(const fs::path& file)
+{
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+  {
+    return std::nullopt;
+  }
+  std::ifstream in(file);
+  nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object())
+  {
+    return std::nullopt;
+  }
+  return doc;
+}
+
+// Where a model came from: its posture (standing after gravida simulate) and the folder of the
+// body at rest (the simulated model's input), whose skin has the same points in the same order.
+struct Provenance
+{
+  Posture posture = Posture::Supine;
+  fs::path modelFolder, restFolder;
+  std::optional<double> builtInStature; ///< mm, when the body is the built-in one
+};
+
+Provenance provenance(const fs::path& folder)
+{
+  Provenance p;
+  p.modelFolder = p.restFolder = folder;
+  if (const auto sim = readJsonIfThere(folder / "simulate.json"))
+  {
+    if (sim->value("posture", std::string()) == "standing")
+    {
+      p.posture = Posture::Standing;
+    }
+    const fs::path input = sim->value("model", std::string());
+    std::error_code ec;
+    if (!input.empty() && fs::is_directory(input, ec))
+    {
+      p.restFolder = input;
+    }
+  }
+  if (const auto embed = readJsonIfThere(p.restFolder / "embed.json"))
+  {
+    const auto body = embed->find("body");
+    if (body != embed->end() && body->is_object() &&
+        body->value("source", std::string()) == "built-in woman body" &&
+        body->contains("stature_mm") && (*body)["stature_mm"].is_number())
+    {
+      p.builtInStature = (*body)["stature_mm"].get<double>();
+    }
+  }
+  return p;
+}
+
+// The built-in body's default lines, carried from the body at rest to the model's skin vertex by
+// vertex (the skin keeps its points' order through simulate).
+NoFatMarks defaultMarksOn(const WomanModel& model, const Provenance& p)
+{
+  const WomanBody woman(BodyParameters::forStature(*p.builtInStature));
+  NoFatMarks marks = defaultNoFatMarks(woman);
+  std::error_code ec;
+  if (fs::equivalent(p.restFolder, p.modelFolder, ec))
+  {
+    return marks; // the model is its own body at rest
+  }
+  const TriangleMesh rest = readMesh(p.restFolder / "body.vtp");
+  if (rest.points.size() != model.body.points.size())
+  {
+    throw IOError(p.restFolder / "body.vtp",
+      "has " + std::to_string(rest.points.size()) + " points, the model's body " +
+        std::to_string(model.body.points.size()) + ": not the same skin");
+  }
+  auto carry = [&](Eigen::Vector3d& q)
+  {
+    std::size_t best = 0;
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < rest.points.size(); ++i)
+    {
+      const double e = (rest.points[i] - q).squaredNorm();
+      if (e < d)
+      {
+        d = e;
+        best = i;
+      }
+    }
+    q = model.body.points[best];
+  };
+  for (auto& q : marks.points)
+  {
+    carry(q);
+  }
+  for (auto& line : marks.lines)
+  {
+    for (auto& q : line)
+    {
+      carry(q);
+    }
+  }
+  return marks;
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v)
+{
+  return { v.x(), v.y(), v.z() };
+}
+} // namespace
+
+void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& progress)
+{
+  requireOutputFolder(job.outputFolder);
+  std::error_code ec;
+  if (fs::exists(job.outputFolder, ec) && fs::equivalent(job.modelFolder, job.outputFolder, ec))
+  {
+    throw IOError(job.outputFolder, "is the input model folder: write the fat model elsewhere");
+  }
+  reportProgress(progress, 0.0, "reading");
+  const std::vector<FatStroke> strokes = readFatStrokes(job.strokes);
+  const WomanModel model = readModelFolder(job.modelFolder);
+  if (model.body.empty())
+  {
+    throw IOError(job.modelFolder, "has no body.vtp");
+  }
+  const Provenance origin = provenance(job.modelFolder);
+  std::vector<std::string> warnings;
+
+  NoFatMarks marks;
+  std::string marksSource = job.noFat;
+  if (marksSource.empty())
+  {
+    marksSource = origin.builtInStature ? "default" : "none";
+    if (!origin.builtInStature)
+    {
+      warnings.push_back("no no-fat marks: the body is not the built-in one (give --no-fat FILE)");
+    }
+  }
+  if (marksSource == "default")
+  {
+    if (!origin.builtInStature)
+    {
+      throw IOError(job.modelFolder,
+        "the default no-fat lines are the built-in body's, and this model's body is not (no "
+        "embed.json naming it): give --no-fat FILE or --no-fat none");
+    }
+    reportProgress(progress, 0.02, "the default no-fat lines");
+    marks = defaultMarksOn(model, origin);
+  }
+  else if (marksSource != "none")
+  {
+    marks = readNoFatMarks(marksSource);
+  }
+
+  const Posture posture = job.posture.value_or(origin.posture);
+  FatLayerOptions options = job.options;
+  options.settling.gravity = gravityInPosture(posture);
+  if (posture != origin.posture)
+  {
+    warnings.push_back(std::string("gravity of the ") + toString(posture) +
+                       " posture on a model that is " + toString(origin.posture) +
+                       (posture == Posture::Standing
+                           ? ": stand the model up first (gravida simulate) so that the abdominal "
+                             "wall and the fat move together"
+                           : ""));
+  }
+
+  FatLayerResult r;
+  try
+  {
+    r = buildFatLayer(model.body,
+      strokes,
+      marks,
+      options,
+      [&](double f, const std::string& s) { reportProgress(progress, 0.05 + 0.8 * f, s); });
+  }
+  catch (const FatStrokeError& e)
+  {
+    throw IOError(job.strokes, e.what());
+  }
+  catch (const FatVolumeError& e)
+  {
+    throw IOError(job.strokes, e.what());
+  }
+  warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+
+  // Write: the model with the outer skin as its body, the layer, the picture, the report.
+  reportProgress(progress, 0.9, "writing");
+  const fs::path& dir = job.outputFolder;
+  WomanModel out = model;
+  out.body = r.outer;
+  out.bodyScalars.erase(std::remove_if(out.bodyScalars.begin(),
+                          out.bodyScalars.end(),
+                          [](const auto& s) { return s.first == "fat_thickness_mm"; }),
+    out.bodyScalars.end());
+  out.bodyScalars.emplace_back("fat_thickness_mm", r.thickness);
+  out.fatInner = r.inner;
+  out.fatOuter = r.outer;
+  out.fatPoints.clear();
+  out.fatTetrahedra.clear();
+  writeModelFolder(dir, out);
+  if (!r.volume.empty())
+  {
+    VolumeMesh fat;
+    fat.type = VolumeMesh::CellType::Tetrahedron;
+    fat.points = r.points;
+    std::vector<Eigen::Vector3d> displacement(r.points.size());
+    std::vector<double> surface(r.points.size());
+    for (std::size_t i = 0; i < r.points.size(); ++i)
+    {
+      displacement[i] = r.points[i] - r.volume.points[i];
+      surface[i] = r.volume.surface[i];
+    }
+    for (const auto& t : r.volume.tetrahedra)
+    {
+      fat.cells.push_back({ t[0], t[1], t[2], t[3] });
+    }
+    fat.pointVectors.emplace_back("displacement", std::move(displacement));
+    fat.pointScalars.emplace_back("surface", std::move(surface));
+    writeVolumeMesh(dir / "fat" / "fat.vtu", fat);
+  }
+
+  bool rendered = false;
+  if (job.render)
+  {
+    if (!std::getenv("DISPLAY"))
+    {
+      warnings.push_back("no X display: fat.png not rendered (run under xvfb-run)");
+    }
+    else
+    {
+      // The skin translucent over the fat: the outer skin's triangles where the layer is thicker
+      // than half a millimetre, in the tissue table's fat colour.
+      TriangleMesh fatSkin;
+      fatSkin.points = r.outer.points;
+      for (const auto& t : r.outer.triangles)
+      {
+        if (r.thickness[std::size_t(t[0])] > 0.5 || r.thickness[std::size_t(t[1])] > 0.5 ||
+            r.thickness[std::size_t(t[2])] > 0.5)
+        {
+          fatSkin.triangles.push_back(t);
+        }
+      }
+      std::vector<vtkSmartPointer<vtkPolyData>> keep;
+      std::vector<RenderItem> items;
+      keep.push_back(toPolyData(r.inner));
+      items.push_back({ keep.back(), { 0.95, 0.76, 0.65 }, 1.0 });
+      if (!fatSkin.empty())
+      {
+        keep.push_back(toPolyData(fatSkin));
+        items.push_back({ keep.back(), { 230 / 255.0, 220 / 255.0, 150 / 255.0 }, 0.85 });
+      }
+      RenderOptions ro;
+      ro.width = ro.height = job.renderSize;
+      ro.views = { "anterior", "left" };
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& l : model.landmarks)
+      {
+        c += l.position / double(model.landmarks.size());
+      }
+      if (!model.landmarks.empty())
+      {
+        ro.focus = std::array<double, 6>{
+          c.x() - 250, c.x() + 250, c.y() - 250, c.y() + 200, c.z() - 250, c.z() + 450
+        };
+      }
+      renderMeshesToPng(items, ro, dir / "fat.png");
+      rendered = true;
+    }
+  }
+
+  double tMin = std::numeric_limits<double>::infinity(), tMax = 0, tSum = 0;
+  std::size_t tCount = 0;
+  for (std::size_t v = 0; v < r.thickness.size(); ++v)
+  {
+    if (r.volume.outerNode.empty() || r.volume.outerNode[v] < 0 ||
+        r.volume.outerNode[v] == r.volume.innerNode[v])
+    {
+      continue; // not in the layer
+    }
+    tMin = std::min(tMin, r.thickness[v]);
+    tMax = std::max(tMax, r.thickness[v]);
+    tSum += r.thickness[v];
+    ++tCount;
+  }
+  nlohmann::json doc;
+  doc["generator"] = "gravida fat";
+  doc["model"] = job.modelFolder.string();
+  doc["strokes"] = { { "file", job.strokes.string() },
+    { "strokes", strokes.size() },
+    { "applications", r.applications } };
+  doc["no_fat"] = { { "source", marksSource },
+    { "points", marks.points.size() },
+    { "lines", marks.lines.size() },
+    { "marked_vertices", r.markedVertices } };
+  doc["posture"] = toString(posture);
+  doc["model_posture"] = toString(origin.posture);
+  doc["gravity_mm_s2"] = vec(options.settling.gravity);
+  doc["fat_volume_ml"] = r.betweenVolume / 1000;
+  doc["fat_volume_definition"] =
+    "volume between the original and the sculpted skin (divergence theorem on the skins)";
+  doc["tetrahedra_volume_ml"] = r.volume.tetrahedraVolume / 1000;
+  doc["tetrahedra"] = r.volume.tetrahedra.size();
+  doc["nodes"] = r.volume.points.size();
+  doc["steiner_points"] = r.volume.steinerPoints;
+  doc["min_dihedral_deg"] = r.volume.empty() ? 0.0 : r.volume.minDihedralDegrees;
+  doc["max_radius_edge_ratio"] = r.volume.maxRadiusEdgeRatio;
+  doc["tetgen"] = { { "radius_edge_bound", options.volume.radiusEdgeRatio },
+    { "min_dihedral_bound_deg", options.volume.minDihedralDegrees },
+    { "max_volume_mm3", options.volume.maxVolume },
+    { "min_thickness_mm", options.volume.minThickness },
+    { "boundary", "kept as given (-Y): no Steiner points on the skins" } };
+  doc["thickness_mm"] = { { "min", tCount ? tMin : 0.0 },
+    { "mean", tCount ? tSum / double(tCount) : 0.0 },
+    { "max", tMax },
+    { "vertices", tCount } };
+  doc["settled"] = r.settled.has_value();
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  if (r.settled)
+  {
+    const FatSettleResult& s = *r.settled;
+    shift = s.centroidShift;
+    doc["settle"] = { { "converged", s.settle.converged },
+      { "steps", s.settle.steps },
+      { "cg_iterations", s.settle.cgIterations },
+      { "force_residual", s.settle.forceResidual },
+      { "fixed_nodes", s.fixedNodes },
+      { "inverted_tetrahedra", s.invertedTetrahedra },
+      { "max_displacement_mm", s.maxDisplacement },
+      { "seconds", s.seconds } };
+  }
+  doc["layer_centroid_shift_mm"] = vec(shift);
+  doc["material"] = { { "young_kpa", options.settling.material.youngModulus },
+    { "poisson", options.settling.material.poissonRatio },
+    { "density_kg_m3", options.settling.density * 1e9 } };
+  doc["picture"] = rendered ? "fat.png" : "";
+  doc["warnings"] = warnings;
+  writeJsonReport(dir / "report.json", doc);
+  writeJsonReport(dir / "fat.json", doc);
+  reportProgress(progress, 1.0, "done");
+
+  log << "fat: " << r.applications << " brush applications, " << r.markedVertices
+      << " no-fat vertices (" << marksSource << ")\n"
+      << "  layer " << std::setprecision(4) << r.betweenVolume / 1000 << " ml between the skins, "
+      << r.volume.tetrahedra.size() << " tetrahedra holding " << r.volume.tetrahedraVolume / 1000
+      << " ml; min dihedral " << std::setprecision(3) << r.volume.minDihedralDegrees
+      << " deg, max radius-edge " << r.volume.maxRadiusEdgeRatio << "\n"
+      << "  thickness max " << tMax << " mm\n";
+  if (r.settled)
+  {
+    log << "  settled (" << toString(posture) << "): "
+        << (r.settled->settle.converged ? "converged" : "NOT converged") << " in "
+        << r.settled->settle.steps << " steps, " << r.settled->seconds
+        << " s; centroid moved (" << shift.x() << ", " << shift.y() << ", " << shift.z()
+        << ") mm\n";
+  }
+  for (const auto& w : warnings)
+  {
+    log << "  warning: " << w << "\n";
+  }
+  log << "  wrote " << dir.string() << "\n";
+}
+
+} // namespace gravida

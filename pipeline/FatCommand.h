@@ -1,0 +1,41 @@
+// `gravida fat`: sculpts the fat layer on a model's skin and gives it volume and mechanics (seed
+// 000 sections 3.3-3.4; filters/fat/FatLayer.h). Reads a model folder (what gravida embed or
+// gravida simulate writes), a strokes file and no-fat marks (a file, the built-in body's default
+// lines, or none), and writes a model folder of the same layout: body.vtp the outer skin with
+// point data fat_thickness_mm, fat/inner.vtp, fat/outer.vtp (the body's points in its order),
+// fat/fat.vtu (the tetrahedra), fat.png and report.json (+ fat.json).
+#pragma once
+
+#include "FatLayer.h"
+#include "PostureSimulation.h"
+#include "Progress.h"
+
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+namespace gravida
+{
+
+struct FatJob
+{
+  std::filesystem::path modelFolder;
+  std::filesystem::path strokes;
+  /// A marks file, "default" (the built-in body's lines), "none", or empty: "default" when the
+  /// model's body is the built-in one, else "none".
+  std::string noFat;
+  /// Gravity's posture; empty: the model's own (standing after gravida simulate, else supine).
+  std::optional<Posture> posture;
+  FatLayerOptions options; ///< options.settle: --settle
+  bool render = true;      ///< fat.png (needs an X display)
+  int renderSize = 600;
+  std::filesystem::path outputFolder;
+};
+
+/// Everything is read and computed before the first file is written. Throws IOError naming the
+/// folder or file for bad input (a stroke far from the skin names the strokes file),
+/// std::invalid_argument for bad parameters, SimulationDiverged.
+void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& progress = {});
+
+} // namespace gravida
