@@ -14,10 +14,7 @@ FatLayerResult buildFatLayer(const TriangleMesh& skin,
   const ProgressCallback& progress)
 {
   options.volume.validate();
-  if (options.settle)
-  {
-    options.settling.validate();
-  }
+  options.settling.validate(); // given, it must be right, settled or not
   // Every stroke point must lie on (or near) the skin: within the stroke's radius of a vertex.
   for (std::size_t s = 0; s < strokes.size(); ++s)
   {

@@ -40,15 +40,16 @@ target_include_directories(gravida_register_tests SYSTEM PRIVATE ${ITK_INCLUDE_D
 target_compile_definitions(gravida_register_tests PRIVATE GRAVIDA_EXE="$<TARGET_FILE:gravida>")
 add_dependencies(gravida_register_tests gravida)
 
-# The standing posture end to end on the 12-week model (a minute or two; the tests share the model,
-# one process): label slow.
+# The standing posture and the fat layer end to end on the 12-week model (a minute or two; the
+# tests share the model, one process): label slow.
 gravida_add_gtest(gravida_simulate_tests
-  SOURCES SimulateTest.cxx
+  SOURCES SimulateTest.cxx FatTest.cxx
   LIBS gravida_io gravida_filters nlohmann_json::nlohmann_json
   LABEL slow
   TIMEOUT 1200
   ONE_PROCESS)
-target_compile_definitions(gravida_simulate_tests PRIVATE GRAVIDA_EXE="$<TARGET_FILE:gravida>")
+target_compile_definitions(gravida_simulate_tests PRIVATE GRAVIDA_EXE="$<TARGET_FILE:gravida>"
+  GRAVIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(gravida_simulate_tests gravida)
 vtk_module_autoinit(TARGETS gravida_simulate_tests MODULES ${VTK_LIBRARIES})
 
