@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
+#include <unordered_map>
 
 namespace gravida
 {
@@ -427,6 +428,39 @@ TriangleMesh tetrahedralBoundary(
     i = j;
   }
   return out;
+}
+
+bool isWatertight(const TriangleMesh& mesh)
+{
+  if (mesh.triangles.empty())
+  {
+    return false;
+  }
+  // +1 for a -> b with a < b, -1 for the reverse: every edge must sum to zero.
+  std::unordered_map<std::uint64_t, int> balance;
+  balance.reserve(3 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto a = std::uint32_t(t[std::size_t(k)]), b = std::uint32_t(t[std::size_t((k + 1) % 3)]);
+      if (a == b)
+      {
+        continue;
+      }
+      const std::uint64_t key = a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
+      balance[key] += a < b ? 1 : -1;
+    }
+  }
+  for (const auto& [edge, sum] : balance)
+  {
+    (void)edge;
+    if (sum != 0)
+    {
+      return false;
+    }
+  }
+  return true;
 }
 
 } // namespace gravida

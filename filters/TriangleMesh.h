@@ -43,6 +43,11 @@ struct MeshProperties
 /// Computes MeshProperties. Linear in the mesh size apart from an edge sort.
 MeshProperties computeMeshProperties(const TriangleMesh& mesh);
 
+/// Whether every edge is used as often from a to b as from b to a (and at least once each way):
+/// the boundary of a volume, manifold or not (two pockets of the fat layer touching along a
+/// no-fat line), whose winding number is defined everywhere off it.
+bool isWatertight(const TriangleMesh& mesh);
+
 /// Removes connected components (through shared vertices) whose enclosed volume is below
 /// `minVolume` in magnitude; returns how many were removed. Unused points are dropped.
 std::size_t removeSmallComponents(TriangleMesh& mesh, double minVolume);

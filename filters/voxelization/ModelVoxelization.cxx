@@ -163,7 +163,7 @@ VoxelModel voxelizeModel(const WomanModel& model, const TissuePropertyTable& tab
   auto check = [&](const TriangleMesh& mesh, const std::string& part)
   {
     const MeshProperties p = computeMeshProperties(mesh);
-    if (!p.closed)
+    if (!p.closed && !isWatertight(mesh))
     {
       throw VoxelizationInputError(part, "is not closed (" + std::to_string(p.boundaryEdges) +
         " boundary edges): only a closed surface has an inside");

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -192,4 +193,41 @@ TEST(TetrahedralBoundary, AShellOfTetrahedraGivesItsTwoSurfacesOutward)
   EXPECT_EQ(p.components, 2u);
   EXPECT_NEAR(p.signedVolume, 26.0, 1e-12);
   EXPECT_NEAR(p.area, 54.0 + 6.0, 1e-12);
+}
+
+TEST(MeshProperties, WatertightIncludesVolumesTouchingAlongAnEdge)
+{
+  // Two unit cubes sharing the edge x = y = 1 (one set of points): closed as a volume's boundary,
+  // not manifold.
+  TriangleMesh two = unitCube();
+  const TriangleMesh b = gravida::testing::box({ 1, 1, 0 }, { 2, 2, 1 });
+  std::vector<int> index;
+  for (const auto& p : b.points)
+  {
+    const auto it = std::find(two.points.begin(), two.points.end(), p);
+    if (it != two.points.end())
+    {
+      index.push_back(int(it - two.points.begin()));
+    }
+    else
+    {
+      index.push_back(int(two.points.size()));
+      two.points.push_back(p);
+    }
+  }
+  for (const auto& t : b.triangles)
+  {
+    two.triangles.push_back({ index[std::size_t(t[0])], index[std::size_t(t[1])], index[std::size_t(t[2])] });
+  }
+  ASSERT_EQ(two.points.size(), 14u);
+  EXPECT_FALSE(computeMeshProperties(two).closed);
+  EXPECT_TRUE(isWatertight(two));
+  EXPECT_TRUE(isWatertight(unitCube()));
+  TriangleMesh open = unitCube();
+  open.triangles.pop_back();
+  EXPECT_FALSE(isWatertight(open));
+  TriangleMesh flipped = unitCube();
+  std::swap(flipped.triangles[0][1], flipped.triangles[0][2]);
+  EXPECT_FALSE(isWatertight(flipped));
+  EXPECT_FALSE(isWatertight(TriangleMesh{}));
 }
