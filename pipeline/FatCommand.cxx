@@ -14,6 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
 
 #include <algorithm>
@@ -258,30 +261,31 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
     }
     else
     {
-      // The skin translucent over the fat: the outer skin's triangles where the layer is thicker
-      // than half a millimetre, in the tissue table's fat colour.
-      TriangleMesh fatSkin;
-      fatSkin.points = r.outer.points;
-      for (const auto& t : r.outer.triangles)
-      {
-        if (r.thickness[std::size_t(t[0])] > 0.5 || r.thickness[std::size_t(t[1])] > 0.5 ||
-            r.thickness[std::size_t(t[2])] > 0.5)
-        {
-          fatSkin.triangles.push_back(t);
-        }
-      }
+      // The outer skin coloured by the layer's thickness: skin colour at 0, the tissue table's
+      // fat colour darkened at the thickest (tMax, in the report).
       std::vector<vtkSmartPointer<vtkPolyData>> keep;
       std::vector<RenderItem> items;
-      keep.push_back(toPolyData(r.inner));
-      items.push_back({ keep.back(), { 0.95, 0.76, 0.65 }, 1.0 });
-      if (!fatSkin.empty())
+      keep.push_back(toPolyData(r.outer));
+      vtkNew<vtkDoubleArray> thicknessArray;
+      thicknessArray->SetName("fat_thickness_mm");
+      thicknessArray->SetNumberOfValues(vtkIdType(r.thickness.size()));
+      for (std::size_t v = 0; v < r.thickness.size(); ++v)
       {
-        keep.push_back(toPolyData(fatSkin));
-        items.push_back({ keep.back(), { 230 / 255.0, 220 / 255.0, 150 / 255.0 }, 0.85 });
+        thicknessArray->SetValue(vtkIdType(v), r.thickness[v]);
       }
+      keep.back()->GetPointData()->AddArray(thicknessArray);
+      RenderItem skin{ keep.back(), { 0.95, 0.76, 0.65 }, 1.0 };
+      const double thickest = *std::max_element(r.thickness.begin(), r.thickness.end());
+      if (thickest > 0)
+      {
+        skin.scalars = "fat_thickness_mm";
+        skin.scalarRange = { 0.0, thickest };
+        skin.scalarColor = { 0.85, 0.65, 0.05 };
+      }
+      items.push_back(skin);
       RenderOptions ro;
       ro.width = ro.height = job.renderSize;
-      ro.views = { "anterior", "left" };
+      ro.views = { "anterior", "oblique" };
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (const auto& l : model.landmarks)
       {
@@ -290,7 +294,7 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
       if (!model.landmarks.empty())
       {
         ro.focus = std::array<double, 6>{
-          c.x() - 250, c.x() + 250, c.y() - 250, c.y() + 200, c.z() - 250, c.z() + 450
+          c.x() - 180, c.x() + 180, c.y() - 200, c.y() + 150, c.z() - 120, c.z() + 330
         };
       }
       renderMeshesToPng(items, ro, dir / "fat.png");

@@ -6,6 +6,7 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkImageAppend.h>
+#include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkPolyData.h>
@@ -45,6 +46,27 @@ void renderPanel(const std::vector<RenderItem>& items,
     vtkNew<vtkPolyDataMapper> mapper;
     mapper->SetInputConnection(normals->GetOutputPort());
     mapper->ScalarVisibilityOff();
+    if (!item.scalars.empty())
+    {
+      vtkNew<vtkLookupTable> table;
+      table->SetNumberOfTableValues(256);
+      for (int i = 0; i < 256; ++i)
+      {
+        const double t = i / 255.0;
+        table->SetTableValue(i,
+          (1 - t) * item.color[0] + t * item.scalarColor[0],
+          (1 - t) * item.color[1] + t * item.scalarColor[1],
+          (1 - t) * item.color[2] + t * item.scalarColor[2]);
+      }
+      table->SetTableRange(item.scalarRange[0], item.scalarRange[1]);
+      table->Build();
+      mapper->SetLookupTable(table);
+      mapper->SetScalarModeToUsePointFieldData();
+      mapper->SelectColorArray(item.scalars.c_str());
+      mapper->SetScalarRange(item.scalarRange[0], item.scalarRange[1]);
+      mapper->UseLookupTableScalarRangeOn();
+      mapper->ScalarVisibilityOn();
+    }
     vtkNew<vtkActor> actor;
     actor->SetMapper(mapper);
     actor->GetProperty()->SetColor(item.color[0], item.color[1], item.color[2]);

@@ -15,9 +15,21 @@ namespace gravida
 
 struct RenderItem
 {
+  RenderItem() = default;
+  RenderItem(vtkPolyData* m, const std::array<double, 3>& c, double o = 1.0)
+    : mesh(m)
+    , color(c)
+    , opacity(o)
+  {
+  }
   vtkPolyData* mesh = nullptr;
   std::array<double, 3> color{ { 0.8, 0.8, 0.8 } }; ///< 0..1
   double opacity = 1.0;
+  /// Colour by this point-data array instead (empty: the solid colour): from `color` at
+  /// scalarRange[0] to scalarColor at scalarRange[1] (clamped beyond).
+  std::string scalars;
+  std::array<double, 2> scalarRange{ { 0.0, 1.0 } };
+  std::array<double, 3> scalarColor{ { 0.9, 0.6, 0.1 } };
 };
 
 struct RenderOptions

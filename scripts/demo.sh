@@ -4,7 +4,9 @@
 # with their label maps, images, landmarks and exact surfaces, plus pictures of both; then the
 # first-trimester model: the 12 WA unit reconstructed from its label map (MLS) and placed into the
 # built-in woman body by the three landmarks (out/demo/embed-12wa/, picture embed-12wa.png), and
-# the standing posture of that model (out/demo/standing-12wa/, picture standing-12wa.png), and
+# the standing posture of that model (out/demo/standing-12wa/, picture standing-12wa.png), a fat
+# layer sculpted on it and settled under standing gravity (examples/fat/belly.strokes.json, the
+# default no-fat lines: out/demo/fat-12wa/, picture fat-12wa.png), and
 # that model as a 2 mm voxel model with tissue properties at 64 MHz for FDTD codes (NIfTI,
 # MetaImage, gprMax: out/demo/voxels-12wa/, picture voxels-12wa-sagittal.png).
 set -euo pipefail
@@ -31,7 +33,10 @@ xvfb-run -a -s "-screen 0 1280x1024x24" "$g" embed --ufu "$out/us-12wa/meshes" -
 cp "$out/embed-12wa/embed.png" "$out/embed-12wa.png"
 xvfb-run -a -s "-screen 0 1280x1024x24" "$g" simulate "$out/embed-12wa" -o "$out/standing-12wa"
 cp "$out/standing-12wa/simulate.png" "$out/standing-12wa.png"
-"$g" voxelize "$out/standing-12wa" -o "$out/voxels-12wa"
+xvfb-run -a -s "-screen 0 1280x1024x24" "$g" fat "$out/standing-12wa" \
+  --strokes "$root/examples/fat/belly.strokes.json" --settle -o "$out/fat-12wa"
+cp "$out/fat-12wa/fat.png" "$out/fat-12wa.png"
+"$g" voxelize "$out/fat-12wa" -o "$out/voxels-12wa"
 for plane in sagittal coronal; do cp "$out/voxels-12wa/$plane.png" "$out/voxels-12wa-$plane.png"; done
 "$g" info "$out/mri-32wa/labels.nii.gz"
 echo "demo: wrote $out"
