@@ -5,6 +5,8 @@
 #include "FatStrokesIO.h"
 #include "IOError.h"
 #include "JsonReport.h"
+#include "LatticeBehaviour.h"
+#include "LatticeMapping.h"
 #include "MeshIO.h"
 #include "MeshRender.h"
 #include "ModelFolder.h"
@@ -187,14 +189,44 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   const Posture posture = job.posture.value_or(origin.posture);
   FatLayerOptions options = job.options;
   options.settling.gravity = gravityInPosture(posture);
-  if (posture != origin.posture)
+  // Standing a lying model: the posture simulation (gravida simulate's defaults) stands the body
+  // up, and the fat, sculpted on the lying skin, follows its lattice, so that the abdominal wall
+  // and the fat move together; then the layer settles under standing gravity.
+  std::optional<PostureResult> stood;
+  std::shared_ptr<const LatticeBehaviour> lattice;
+  if (posture == Posture::Standing && origin.posture == Posture::Supine)
+  {
+    if (model.ufuCollision.empty())
+    {
+      throw IOError(job.modelFolder,
+        "has no collision/ufu.vtp to stand up with (--posture standing runs the posture "
+        "simulation): run gravida embed to make the model");
+    }
+    reportProgress(progress, 0.03, "standing the model up");
+    try
+    {
+      stood = simulatePosture(model,
+        job.postureOptions,
+        [&](double f, const std::string& s)
+        { reportProgress(progress, 0.03 + 0.5 * f, "standing up: " + s); });
+    }
+    catch (const PostureInputError& e)
+    {
+      throw IOError(job.modelFolder, e.what());
+    }
+    lattice = std::make_shared<const LatticeBehaviour>(
+      std::make_shared<const SparseGrid>(stood->lattice));
+    options.carry = [&](std::vector<Eigen::Vector3d>& points)
+    {
+      const LatticeMapping map(lattice, points);
+      map.apply(stood->latticeNodes, points);
+    };
+    warnings.insert(warnings.end(), stood->report.warnings.begin(), stood->report.warnings.end());
+  }
+  else if (posture != origin.posture)
   {
     warnings.push_back(std::string("gravity of the ") + toString(posture) +
-                       " posture on a model that is " + toString(origin.posture) +
-                       (posture == Posture::Standing
-                           ? ": stand the model up first (gravida simulate) so that the abdominal "
-                             "wall and the fat move together"
-                           : ""));
+                       " posture on a model that is " + toString(origin.posture));
   }
 
   FatLayerResult r;
@@ -219,7 +251,7 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   // Write: the model with the outer skin as its body, the layer, the picture, the report.
   reportProgress(progress, 0.9, "writing");
   const fs::path& dir = job.outputFolder;
-  WomanModel out = model;
+  WomanModel out = stood ? stood->model : model;
   out.body = r.outer;
   out.bodyScalars.erase(std::remove_if(out.bodyScalars.begin(),
                           out.bodyScalars.end(),
@@ -328,6 +360,18 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
     { "marked_vertices", r.markedVertices } };
   doc["posture"] = toString(posture);
   doc["model_posture"] = toString(origin.posture);
+  if (stood)
+  {
+    const PostureReport& pr = stood->report;
+    doc["stood_up"] = { { "ufu_rotation_deg", pr.ufuRotationDegrees },
+      { "converged", pr.converged },
+      { "steps", pr.steps },
+      { "max_penetration_mm", pr.maxPenetration },
+      { "max_displacement_mm", pr.maxDisplacement },
+      { "seconds", pr.seconds },
+      { "what", "the lying model stood up by the posture simulation (gravida simulate's "
+                "defaults), the fat carried by its lattice" } };
+  }
   doc["gravity_mm_s2"] = vec(options.settling.gravity);
   doc["fat_volume_ml"] = r.betweenVolume / 1000;
   doc["fat_volume_definition"] =
@@ -379,6 +423,11 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
       << " ml; min dihedral " << std::setprecision(3) << r.volume.minDihedralDegrees
       << " deg, max radius-edge " << r.volume.maxRadiusEdgeRatio << "\n"
       << "  thickness max " << tMax << " mm\n";
+  if (stood)
+  {
+    log << "  stood up: the UFU turned " << stood->report.ufuRotationDegrees
+        << " degrees, the fat carried with the abdominal wall\n";
+  }
   if (r.settled)
   {
     log << "  settled (" << toString(posture) << "): "

@@ -26,8 +26,12 @@ struct FatJob
   /// model's body is the built-in one, else "none".
   std::string noFat;
   /// Gravity's posture; empty: the model's own (standing after gravida simulate, else supine).
+  /// Standing on a lying model stands it up first (the posture simulation), the fat with it.
   std::optional<Posture> posture;
   FatLayerOptions options; ///< options.settle: --settle
+  /// The posture simulation's options, when a lying model is stood up (--posture standing on an
+  /// embed output).
+  PostureOptions postureOptions;
   bool render = true;      ///< fat.png (needs an X display)
   int renderSize = 600;
   std::filesystem::path outputFolder;

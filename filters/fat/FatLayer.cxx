@@ -47,9 +47,23 @@ FatLayerResult buildFatLayer(const TriangleMesh& skin,
   r.inner = skin;
   r.outer = sculpture.sculpted();
   r.noFat = sculpture.noFat();
-  r.betweenVolume = volumeBetweenSkins(r.inner, r.outer);
   reportProgress(progress, 0.2, "tetrahedralising the layer (TetGen)");
   r.volume = buildFatVolume(r.inner, r.outer, options.volume);
+  if (options.carry)
+  {
+    reportProgress(progress, 0.35, "moving the layer with the body");
+    options.carry(r.inner.points);
+    options.carry(r.outer.points);
+    options.carry(r.volume.points);
+    const std::size_t inverted = measureFatVolume(r.volume);
+    if (inverted > 0)
+    {
+      throw std::invalid_argument(std::to_string(inverted) +
+                                  " fat tetrahedra turn inside out as the body deforms: the layer "
+                                  "cannot follow this deformation");
+    }
+  }
+  r.betweenVolume = volumeBetweenSkins(r.inner, r.outer);
   r.points = r.volume.points;
   if (r.volume.empty())
   {

@@ -9,6 +9,7 @@
 #include "FatVolume.h"
 #include "Progress.h"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ struct FatLayerOptions
   FatVolumeOptions volume;
   bool settle = false;
   FatSettleOptions settling;
+  /// Moves points of the body's frame with a deformation of the body (the standing posture's
+  /// lattice, standFatLayerWithModel): applied to the skins and to the layer's nodes after
+  /// sculpting and before settling, so that the abdominal wall and the fat move together. The
+  /// moved layer is the fat's rest shape. Empty: nothing moves.
+  std::function<void(std::vector<Eigen::Vector3d>& points)> carry;
 };
 
 struct FatLayerResult
@@ -34,7 +40,7 @@ struct FatLayerResult
   FatVolume volume;                ///< the tetrahedra at rest (the sculpted shape)
   std::vector<Eigen::Vector3d> points; ///< the tetrahedra's nodes, settled when asked
   std::optional<FatSettleResult> settled;
-  double betweenVolume = 0; ///< mm^3, the volume between the skins before settling
+  double betweenVolume = 0; ///< mm^3, the volume between the skins before settling (carried)
   std::size_t applications = 0, markedVertices = 0;
   std::vector<std::string> warnings;
 };
@@ -47,7 +53,8 @@ public:
   using std::invalid_argument::invalid_argument;
 };
 
-/// Runs the stage on `skin`. Throws FatStrokeError, std::invalid_argument (bad options, a bad
+/// Runs the stage on `skin`. With options.carry, `inner`, `outer`, the layer's rest nodes and the
+/// figures are those of the carried (moved) shape. Throws FatStrokeError, std::invalid_argument (bad options, a bad
 /// skin), FatVolumeError (TetGen), SimulationDiverged.
 FatLayerResult buildFatLayer(const TriangleMesh& skin,
   const std::vector<FatStroke>& strokes,

@@ -348,9 +348,6 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
   }
   out.steinerPoints = std::size_t(result.numberofpoints - in.numberofpoints);
   out.tetrahedra.resize(std::size_t(result.numberoftetrahedra));
-  out.minDihedralDegrees = 180;
-  out.maxRadiusEdgeRatio = 0;
-  out.tetrahedraVolume = 0;
   for (std::size_t e = 0; e < out.tetrahedra.size(); ++e)
   {
     auto& t = out.tetrahedra[e];
@@ -358,23 +355,38 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     {
       t[std::size_t(k)] = result.tetrahedronlist[4 * e + std::size_t(k)];
     }
+    const auto& p = out.points;
+    if ((p[std::size_t(t[1])] - p[std::size_t(t[0])])
+          .dot((p[std::size_t(t[2])] - p[std::size_t(t[0])])
+                 .cross(p[std::size_t(t[3])] - p[std::size_t(t[0])])) < 0)
+    {
+      std::swap(t[1], t[2]);
+    }
+  }
+  measureFatVolume(out);
+  return out;
+}
+
+std::size_t measureFatVolume(FatVolume& v)
+{
+  v.minDihedralDegrees = v.tetrahedra.empty() ? 0 : 180;
+  v.maxRadiusEdgeRatio = 0;
+  v.tetrahedraVolume = 0;
+  std::size_t inverted = 0;
+  for (const auto& t : v.tetrahedra)
+  {
     std::array<Eigen::Vector3d, 4> p;
     for (int k = 0; k < 4; ++k)
     {
-      p[std::size_t(k)] = out.points[std::size_t(t[std::size_t(k)])];
+      p[std::size_t(k)] = v.points[std::size_t(t[std::size_t(k)])];
     }
-    double v = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0])) / 6;
-    if (v < 0)
-    {
-      std::swap(t[1], t[2]);
-      std::swap(p[1], p[2]);
-      v = -v;
-    }
-    out.tetrahedraVolume += v;
-    out.minDihedralDegrees = std::min(out.minDihedralDegrees, tetrahedronMinDihedralDegrees(p));
-    out.maxRadiusEdgeRatio = std::max(out.maxRadiusEdgeRatio, tetrahedronRadiusEdgeRatio(p));
+    const double volume = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0])) / 6;
+    inverted += volume <= 0;
+    v.tetrahedraVolume += volume;
+    v.minDihedralDegrees = std::min(v.minDihedralDegrees, tetrahedronMinDihedralDegrees(p));
+    v.maxRadiusEdgeRatio = std::max(v.maxRadiusEdgeRatio, tetrahedronRadiusEdgeRatio(p));
   }
-  return out;
+  return inverted;
 }
 
 } // namespace gravida

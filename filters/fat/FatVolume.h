@@ -80,6 +80,10 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
   const TriangleMesh& outer,
   const FatVolumeOptions& options = {});
 
+/// Recomputes tetrahedraVolume (signed), minDihedralDegrees and maxRadiusEdgeRatio at the layer's
+/// current points (after they moved); returns how many tetrahedra are not positively oriented.
+std::size_t measureFatVolume(FatVolume& volume);
+
 /// The smallest dihedral angle (degrees) and the radius-edge ratio (circumradius over shortest
 /// edge; 0.612 for the regular tetrahedron) of a tetrahedron.
 double tetrahedronMinDihedralDegrees(const std::array<Eigen::Vector3d, 4>& p);

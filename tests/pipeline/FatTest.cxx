@@ -3,7 +3,8 @@
 // input body point for point, fat/outer.vtp the same points in the same order, fat/fat.vtu), the
 // volume between the skins against a prism sum over the triangles (independent of the
 // tetrahedra) and the tetrahedra within 1 % of it, the default linea alba holding the midline
-// between two pockets, the layer sagging down standing; bad input refused with nothing written.
+// between two pockets, the layer sagging down standing, a lying model stood up with its fat (the
+// inner surface is the skin gravida simulate stands up); bad input refused with nothing written.
 #include "CliRun.h"
 #include "MeshIO.h"
 #include "ModelFixtures.h"
@@ -15,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -127,6 +129,36 @@ TEST(FatCli, StandingLayerSagsDown)
   EXPECT_LT(shift[2].get<double>(), -0.01) << shift.dump();
   EXPECT_LT(std::abs(shift[0].get<double>()), std::abs(shift[2].get<double>()));
   EXPECT_TRUE(report["warnings"].empty()) << report["warnings"].dump();
+}
+
+TEST(FatCli, ALyingModelStoodUpCarriesTheFatWithTheAbdominalWall)
+{
+  // --posture standing on the lying model runs the posture simulation: the fat's inner surface is
+  // then the skin gravida simulate stands up (the same defaults), vertex for vertex.
+  const fs::path out = scratch("fat12-stood");
+  const auto r = gravidaRun("fat " + model12().string() + " --posture standing --strokes " +
+                            strokes + " --settle --no-render -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const TriangleMesh inner = readMesh(out / "fat" / "inner.vtp");
+  const TriangleMesh standing = readMesh(standing12() / "body.vtp");
+  const TriangleMesh lying = readMesh(model12() / "body.vtp");
+  ASSERT_EQ(inner.points.size(), standing.points.size());
+  double apart = 0, moved = 0;
+  for (std::size_t i = 0; i < inner.points.size(); ++i)
+  {
+    apart = std::max(apart, (inner.points[i] - standing.points[i]).norm());
+    moved = std::max(moved, (standing.points[i] - lying.points[i]).norm());
+  }
+  EXPECT_GT(moved, 5.0);
+  EXPECT_LT(apart, 1e-3);
+  const auto report = readJson(out / "report.json");
+  EXPECT_EQ(report["posture"], "standing");
+  EXPECT_EQ(report["model_posture"], "supine");
+  ASSERT_TRUE(report.contains("stood_up"));
+  EXPECT_GT(report["stood_up"]["ufu_rotation_deg"].get<double>(), 10.0);
+  EXPECT_LT(report["layer_centroid_shift_mm"][2].get<double>(), -0.01);
+  EXPECT_NEAR(report["tetrahedra_volume_ml"].get<double>(), report["fat_volume_ml"].get<double>(),
+    0.01 * report["fat_volume_ml"].get<double>());
 }
 
 TEST(FatCli, BadInputIsRefusedWithNothingWritten)
