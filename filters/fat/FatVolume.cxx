@@ -57,17 +57,17 @@ void FatVolumeOptions::validate() const
   {
     throw std::invalid_argument("fat volume: min_thickness must be finite and >= 0 mm");
   }
-  if (!(std::isfinite(radiusEdgeRatio) && radiusEdgeRatio > 1))
+  if (!(std::isfinite(radiusEdgeRatio) && radiusEdgeRatio > 1 && radiusEdgeRatio < 1e6))
   {
-    throw std::invalid_argument("fat volume: the radius-edge ratio bound must be > 1");
+    throw std::invalid_argument("fat volume: the radius-edge ratio bound must lie in (1, 1e6)");
   }
   if (!(std::isfinite(minDihedralDegrees) && minDihedralDegrees >= 0 && minDihedralDegrees < 30))
   {
     throw std::invalid_argument("fat volume: the minimum dihedral angle must lie in [0, 30) deg");
   }
-  if (!(std::isfinite(maxVolume) && maxVolume >= 0))
+  if (!(std::isfinite(maxVolume) && maxVolume >= 0 && maxVolume < 1e9))
   {
-    throw std::invalid_argument("fat volume: the largest tetrahedron volume must be >= 0 mm^3");
+    throw std::invalid_argument("fat volume: the largest tetrahedron volume must lie in [0, 1e9) mm^3");
   }
 }
 
@@ -302,12 +302,21 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
   // p: a piecewise linear complex; Y: keep the boundary as given; q: quality refinement; z: from
   // 0; J: keep every input point (indices stay); Q: quiet.
   char switches[128];
-  std::snprintf(switches,
-    sizeof(switches),
-    "pYzJQq%.6g/%.6g%s",
-    options.radiusEdgeRatio,
-    options.minDihedralDegrees,
-    options.maxVolume > 0 ? ("a" + std::to_string(options.maxVolume)).c_str() : "");
+  // (Fixed-point numbers: TetGen reads no exponents.)
+  std::string quality;
+  if (options.refine)
+  {
+    char q[64];
+    std::snprintf(q, sizeof(q), "q%.6f/%.6f", options.radiusEdgeRatio, options.minDihedralDegrees);
+    quality = q;
+  }
+  if (options.maxVolume > 0)
+  {
+    char a[64];
+    std::snprintf(a, sizeof(a), "a%.6f", options.maxVolume);
+    quality += a;
+  }
+  std::snprintf(switches, sizeof(switches), "pYzJQ%s", quality.c_str());
   // TetGen 1.5 frees its memory twice when it meets crossing facets (a crash, not an error), so
   // the layer's own sheets are checked first: the sculpted skin's triangles over the layer must
   // not cross one another more than the original skin's do.

@@ -32,6 +32,8 @@ struct FatVolumeOptions
 {
   /// mm: a vertex at most this thick is where skin and fat meet (one point for both surfaces).
   double minThickness = 0.05;
+  /// TetGen -q, the quality refinement (Steiner points inside the layer); false: none.
+  bool refine = true;
   /// TetGen -q: the radius-edge ratio bound of the refinement (> 1; TetGen's default is 2).
   double radiusEdgeRatio = 2.0;
   /// TetGen -q: the minimum dihedral angle asked of the refinement (degrees, 0: none).

@@ -29,3 +29,9 @@ target_include_directories(gravida_fat_brush_benchmark PRIVATE ${PROJECT_SOURCE_
 target_link_libraries(gravida_fat_brush_benchmark PRIVATE gravida_filters gravida_io)
 gravida_target_warnings(gravida_fat_brush_benchmark)
 vtk_module_autoinit(TARGETS gravida_fat_brush_benchmark MODULES ${VTK_LIBRARIES})
+
+add_executable(gravida_fat_layer_benchmark FatLayerBenchmark.cxx)
+target_include_directories(gravida_fat_layer_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(gravida_fat_layer_benchmark PRIVATE gravida_filters)
+gravida_target_warnings(gravida_fat_layer_benchmark)
+vtk_module_autoinit(TARGETS gravida_fat_layer_benchmark MODULES ${VTK_LIBRARIES})
