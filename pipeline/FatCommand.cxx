@@ -152,7 +152,10 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   }
   reportProgress(progress, 0.0, "reading");
   const std::vector<FatStroke> strokes = readFatStrokes(job.strokes);
-  const WomanModel model = readModelFolder(job.modelFolder);
+  // A body alone takes a fat layer too (ufu/ is not required).
+  ModelFolderReadOptions read;
+  read.requireUfu = false;
+  const WomanModel model = readModelFolder(job.modelFolder, read);
   if (model.body.empty())
   {
     throw IOError(job.modelFolder, "has no body.vtp");
@@ -194,14 +197,14 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   // and the fat move together; then the layer settles under standing gravity.
   std::optional<PostureResult> stood;
   std::shared_ptr<const LatticeBehaviour> lattice;
-  if (posture == Posture::Standing && origin.posture == Posture::Supine)
+  if (posture == Posture::Standing && origin.posture == Posture::Supine &&
+      model.ufuCollision.empty())
   {
-    if (model.ufuCollision.empty())
-    {
-      throw IOError(job.modelFolder,
-        "has no collision/ufu.vtp to stand up with (--posture standing runs the posture "
-        "simulation): run gravida embed to make the model");
-    }
+    warnings.push_back("no utero-fetal unit (collision/ufu.vtp) to stand up with: standing "
+                       "gravity on the body as it is");
+  }
+  else if (posture == Posture::Standing && origin.posture == Posture::Supine)
+  {
     reportProgress(progress, 0.03, "standing the model up");
     try
     {

@@ -36,6 +36,9 @@ double wendlandKernel(double r, double h)
   return u * u * u * u * (4.0 * s + 1.0);
 }
 
+// The push directions' smoothing scale, in mean edge lengths (pushDirection).
+constexpr double SmoothingEdges = 1.0;
+
 struct FatSculpture::Impl
 {
   TriangleMesh original, sculpted;
@@ -80,6 +83,93 @@ struct FatSculpture::Impl
     for (std::size_t v : dirty)
     {
       normals[v] = vertexNormal(v);
+    }
+  }
+  // The direction vertex v is pushed: the normals around it (current normals, at original
+  // positions within two mean edge lengths) weighted by exp(-(r / e)^2), e the mean edge length.
+  // A vertex's own normal alone folds isosurface meshes: their vertices can lie a micrometre apart,
+  // with normals degrees apart, and lifted by millimetres they pass one another and the skin
+  // crosses itself. The weighted normal varies smoothly with position, at the mesh's own scale; on
+  // flat skin it is the normal.
+  Vec pushDirection(std::size_t v, std::vector<std::pair<std::size_t, double>>& around) const
+  {
+    const double scale = SmoothingEdges * meanEdge;
+    index->withinRadius(original.points[v], 2 * scale, around);
+    Vec n = Vec::Zero();
+    for (const auto& [j, unused] : around)
+    {
+      (void)unused;
+      const double r = (original.points[j] - original.points[v]).norm() / scale;
+      n += std::exp(-r * r) * normals[j];
+    }
+    const double l = n.norm();
+    return l > 0 ? Vec(n / l) : normals[v];
+  }
+  // Whether triangle t of the sculpted skin has turned over, or on edge: its normal more than 60
+  // degrees from the original triangle's (a smooth lift tilts a triangle by the slope of the fat,
+  // far less; a triangle of no area at the start has no side to turn and is left alone). Beside a
+  // no-fat mark the fat's side is steep by design: there only a turned-over triangle counts.
+  bool turnedOver(std::size_t t) const
+  {
+    const auto& tri = original.triangles[t];
+    auto cross = [&](const TriangleMesh& m)
+    {
+      const Vec& a = m.points[std::size_t(tri[0])];
+      return Vec((m.points[std::size_t(tri[1])] - a).cross(m.points[std::size_t(tri[2])] - a));
+    };
+    const Vec before = cross(original), after = cross(sculpted);
+    const bool marked =
+      noFat[std::size_t(tri[0])] || noFat[std::size_t(tri[1])] || noFat[std::size_t(tri[2])];
+    return before.squaredNorm() > 0 &&
+           after.dot(before) <=
+             (marked ? 0.0 : 0.5) * std::sqrt(after.squaredNorm() * before.squaredNorm());
+  }
+  // Slivers: isosurface meshes hold triangles a fraction of a micrometre high. However smooth the
+  // push directions, lifted by millimetres the vertices of such a triangle pass one another by
+  // more than its height, and it turns over: the skin crosses itself and bounds no volume. After
+  // an application, the free vertices of every turned-over triangle take their mean lift (the
+  // triangle moves as one, the right way up), pass after pass over the triangles around the
+  // vertices changed, until none is turned over (at most 100 passes). On a mesh without slivers
+  // nothing turns over and nothing changes.
+  void untangle(std::vector<std::size_t> vertices, std::vector<std::size_t>& dirty)
+  {
+    for (int pass = 0; pass < 100 && !vertices.empty(); ++pass)
+    {
+      std::vector<std::size_t> triangles, next;
+      for (std::size_t v : vertices)
+      {
+        triangles.insert(triangles.end(),
+          incident.begin() + long(firstTriangle[v]),
+          incident.begin() + long(firstTriangle[v + 1]));
+      }
+      std::sort(triangles.begin(), triangles.end());
+      triangles.erase(std::unique(triangles.begin(), triangles.end()), triangles.end());
+      for (std::size_t t : triangles)
+      {
+        if (!turnedOver(t))
+        {
+          continue;
+        }
+        const auto& tri = original.triangles[t];
+        Vec lift = Vec::Zero();
+        for (int c : tri)
+        {
+          lift += (sculpted.points[std::size_t(c)] - original.points[std::size_t(c)]) / 3;
+        }
+        for (int c : tri)
+        {
+          const auto v = std::size_t(c);
+          if (!noFat[v])
+          {
+            sculpted.points[v] = original.points[v] + lift;
+            next.push_back(v);
+            touch(v, dirty);
+          }
+        }
+      }
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      vertices = std::move(next);
     }
   }
   std::size_t nearestVertex(const Vec& q) const
@@ -169,28 +259,10 @@ std::size_t FatSculpture::apply(const Eigen::Vector3d& q, double radius, double 
   std::vector<std::pair<std::size_t, double>> found;
   d.index->withinRadius(centre, radius + d.largestLift, found);
   std::sort(found.begin(), found.end());
-  // The brush's direction: the kernel-weighted mean of the sculpted skin's normals under it (the
-  // area normal of sculpting tools). Each vertex's own normal would fold the skin wherever its
-  // triangles are slivers (vertices a fraction of a millimetre apart, as isosurface meshes have):
-  // lifted by millimetres along normals a few degrees apart, they cross. One direction per
-  // application cannot fold for depth < h / 2.1 (the map p -> p + alpha w n has Jacobian
-  // determinant 1 + alpha n . grad w >= 1 - 2.1 alpha / h); on flat skin, and at the centre of a
-  // symmetric patch, it is each vertex's normal.
-  Vec direction = Vec::Zero();
-  for (const auto& [i, unused] : found)
-  {
-    (void)unused;
-    direction +=
-      wendlandKernel((d.sculpted.points[i] - centre).norm(), radius) * d.normals[i];
-  }
-  if (!(direction.norm() > 0))
-  {
-    return 0;
-  }
-  direction.normalize();
   // Every new position from the state before this application, then written.
   std::vector<std::pair<std::size_t, Vec>> moves;
   moves.reserve(found.size());
+  std::vector<std::pair<std::size_t, double>> around;
   for (const auto& [i, unused] : found)
   {
     (void)unused;
@@ -204,7 +276,7 @@ std::size_t FatSculpture::apply(const Eigen::Vector3d& q, double radius, double 
     {
       continue;
     }
-    Vec next = p + depth * w * direction;
+    Vec next = p + depth * w * d.pushDirection(i, around);
     const Vec& p0 = d.original.points[i];
     if ((next - p0).dot(d.normals0[i]) <= 0)
     {
@@ -220,12 +292,14 @@ std::size_t FatSculpture::apply(const Eigen::Vector3d& q, double radius, double 
     d.sculpted.points[i] = next;
     d.largestLift = std::max(d.largestLift, (next - d.original.points[i]).norm());
   }
-  // Normals anew where a triangle of a moved vertex changed.
-  std::vector<std::size_t> dirty;
+  // Slivers untangled, then the normals anew where a triangle of a moved vertex changed.
+  std::vector<std::size_t> dirty, moved;
   for (const auto& move : moves)
   {
     d.touch(move.first, dirty);
+    moved.push_back(move.first);
   }
+  d.untangle(std::move(moved), dirty);
   d.refreshNormals(dirty);
   return moves.size();
 }

@@ -7,9 +7,14 @@
 
 #include <Eigen/Geometry>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <utility>
@@ -36,6 +41,159 @@ std::string tetgenReason(int code)
     default:
       return "an internal error (code " + std::to_string(code) + ")";
   }
+}
+
+// TetGen 1.5 frees its memory twice when it stops on input it cannot mesh (terminatetetgen frees
+// the mesh, then the mesh's destructor frees it again while the exception unwinds): the process
+// crashes instead of catching the error. So TetGen runs in a child process (fork): the child sends
+// the points and tetrahedra back through a pipe, and its printed report (to an unlinked temporary
+// file) gives the reason when it fails. The child only runs TetGen, which is single-threaded.
+struct TetGenResult
+{
+  std::vector<double> points;
+  std::vector<int> tetrahedra;
+};
+
+bool writeAll(int fd, const void* data, std::size_t bytes)
+{
+  const char* p = static_cast<const char*>(data);
+  while (bytes > 0)
+  {
+    const ssize_t n = ::write(fd, p, bytes);
+    if (n <= 0)
+    {
+      return false;
+    }
+    p += n;
+    bytes -= std::size_t(n);
+  }
+  return true;
+}
+
+// The last lines TetGen printed that say what went wrong.
+std::string tetgenLog(int fd)
+{
+  std::string text;
+  ::lseek(fd, 0, SEEK_SET);
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(fd, buffer, sizeof(buffer))) > 0;)
+  {
+    text.append(buffer, std::size_t(n));
+  }
+  std::string reason;
+  std::size_t start = 0;
+  while (start < text.size())
+  {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos)
+    {
+      end = text.size();
+    }
+    const std::string line = text.substr(start, end - start);
+    for (const char* key : { "intersect", "Error", "error", "close", "small", "Unable", "Failed" })
+    {
+      if (line.find(key) != std::string::npos)
+      {
+        reason = line;
+        break;
+      }
+    }
+    start = end + 1;
+  }
+  return reason;
+}
+
+TetGenResult tetrahedralizeIsolated(const std::string& switches, tetgenio& in)
+{
+  int data[2];
+  if (::pipe(data) != 0)
+  {
+    throw FatVolumeError("cannot run TetGen: no pipe");
+  }
+  char logName[] = "/tmp/gravida-tetgen-XXXXXX";
+  const int log = ::mkstemp(logName);
+  if (log < 0)
+  {
+    ::close(data[0]);
+    ::close(data[1]);
+    throw FatVolumeError("cannot run TetGen: no temporary file");
+  }
+  ::unlink(logName);
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0)
+  {
+    ::close(data[0]);
+    ::close(data[1]);
+    ::close(log);
+    throw FatVolumeError("cannot run TetGen: fork failed");
+  }
+  if (pid == 0)
+  {
+    ::close(data[0]);
+    ::dup2(log, 1);
+    std::setvbuf(stdout, nullptr, _IONBF, 0); // a crash keeps what was printed
+    tetgenio out;
+    int code = 0;
+    std::vector<char> sw(switches.begin(), switches.end());
+    sw.push_back(0);
+    try
+    {
+      tetrahedralize(sw.data(), &in, &out);
+    }
+    catch (int c)
+    {
+      code = c;
+    }
+    std::fflush(stdout);
+    const long header[3] = { code, code ? 0 : out.numberofpoints, code ? 0 : out.numberoftetrahedra };
+    bool ok = writeAll(data[1], header, sizeof(header));
+    if (ok && code == 0)
+    {
+      ok = writeAll(data[1], out.pointlist, sizeof(REAL) * 3 * std::size_t(out.numberofpoints)) &&
+           writeAll(data[1],
+             out.tetrahedronlist,
+             sizeof(int) * 4 * std::size_t(out.numberoftetrahedra));
+    }
+    ::_exit(ok ? 0 : 3);
+  }
+  ::close(data[1]);
+  std::vector<char> bytes;
+  char buffer[1 << 16];
+  for (ssize_t n; (n = ::read(data[0], buffer, sizeof(buffer))) > 0;)
+  {
+    bytes.insert(bytes.end(), buffer, buffer + n);
+  }
+  ::close(data[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const std::string reason = tetgenLog(log);
+  ::close(log);
+  const std::string why = reason.empty() ? "" : " (TetGen: \"" + reason + "\")";
+  long header[3] = { 0, 0, 0 };
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.size() < sizeof(header))
+  {
+    throw FatVolumeError(std::string("TetGen could not mesh the fat layer") +
+                         (WIFSIGNALED(status) ? " (it stopped on the layer's surface)" : "") + why +
+                         ": the sculpted skin probably crosses itself or another part of the skin");
+  }
+  std::memcpy(header, bytes.data(), sizeof(header));
+  if (header[0] != 0)
+  {
+    throw FatVolumeError("TetGen could not mesh the fat layer: " + tetgenReason(int(header[0])) + why);
+  }
+  const std::size_t np = std::size_t(header[1]), nt = std::size_t(header[2]);
+  if (bytes.size() != sizeof(header) + sizeof(REAL) * 3 * np + sizeof(int) * 4 * nt)
+  {
+    throw FatVolumeError("TetGen's output was cut short");
+  }
+  TetGenResult r;
+  r.points.resize(3 * np);
+  r.tetrahedra.resize(4 * nt);
+  std::memcpy(r.points.data(), bytes.data() + sizeof(header), sizeof(REAL) * 3 * np);
+  std::memcpy(
+    r.tetrahedra.data(), bytes.data() + sizeof(header) + sizeof(REAL) * 3 * np, sizeof(int) * 4 * nt);
+  return r;
 }
 
 double signedVolumeAbout(const TriangleMesh& m, const Eigen::Vector3d& o)
@@ -270,7 +428,7 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     }
   }
 
-  tetgenio in, result;
+  tetgenio in;
   in.firstnumber = 0;
   in.numberofpoints = int(out.points.size());
   in.pointlist = new REAL[3 * out.points.size()];
@@ -300,7 +458,8 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     in.facetmarkerlist[i] = 1;
   }
   // p: a piecewise linear complex; Y: keep the boundary as given; q: quality refinement; z: from
-  // 0; J: keep every input point (indices stay); Q: quiet.
+  // 0; J: keep every input point (indices stay). Not quiet: its report goes to a file, for the
+  // reason when it fails.
   char switches[128];
   // (Fixed-point numbers: TetGen reads no exponents.)
   std::string quality;
@@ -316,10 +475,9 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     std::snprintf(a, sizeof(a), "a%.6f", options.maxVolume);
     quality += a;
   }
-  std::snprintf(switches, sizeof(switches), "pYzJQ%s", quality.c_str());
-  // TetGen 1.5 frees its memory twice when it meets crossing facets (a crash, not an error), so
-  // the layer's own sheets are checked first: the sculpted skin's triangles over the layer must
-  // not cross one another more than the original skin's do.
+  std::snprintf(switches, sizeof(switches), "pYzJ%s", quality.c_str());
+  // The layer's own sheets are checked first, for a clear reason: the sculpted skin's triangles
+  // over the layer must not cross one another more than the original skin's do.
   {
     TriangleMesh sheetOuter, sheetInner;
     sheetOuter.points = outer.points;
@@ -327,6 +485,12 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     sheetOuter.triangles = sheetInner.triangles = layer;
     const SelfIntersectionReport o = selfIntersections(sheetOuter);
     const SelfIntersectionReport i = selfIntersections(sheetInner);
+    if (i.checked && i.pairs > i.touching)
+    {
+      throw FatVolumeError("the skin under the layer crosses itself (" +
+                           std::to_string(i.pairs - i.touching) +
+                           " pairs of its triangles): no volume can be meshed on it");
+    }
     if (o.checked && o.pairs > i.pairs)
     {
       throw FatVolumeError("the sculpted skin folds over itself: " +
@@ -334,35 +498,45 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
                            " pairs of its triangles cross (a stroke too deep for the skin's "
                            "curvature there); use a smaller depth or a larger radius");
     }
+    // The closed surface TetGen is given (a manifold unless no-fat marks pinch it): the sculpted
+    // sheet must not pass through the skin under it.
+    TriangleMesh closed;
+    closed.points = out.points;
+    closed.triangles = facets;
+    const SelfIntersectionReport c = selfIntersections(closed, true);
+    if (c.checked && c.pairs > c.touching)
+    {
+      throw FatVolumeError("the sculpted skin passes through the skin under it: " +
+                           std::to_string(c.pairs - c.touching) +
+                           " pairs of the layer's triangles cross (a stroke too deep for the "
+                           "skin's curvature there); use a smaller depth or a larger radius");
+    }
   }
-  try
-  {
-    tetrahedralize(switches, &in, &result);
-  }
-  catch (int code)
-  {
-    throw FatVolumeError("TetGen could not mesh the fat layer: " + tetgenReason(code));
-  }
-  if (result.numberofpoints < in.numberofpoints || result.numberofcorners != 4)
+  const TetGenResult result = tetrahedralizeIsolated(switches, in);
+  const std::size_t given = std::size_t(in.numberofpoints), got = result.points.size() / 3;
+  if (got < given)
   {
     throw FatVolumeError("TetGen returned fewer points than it was given (" +
-                         std::to_string(result.numberofpoints) + " < " +
-                         std::to_string(in.numberofpoints) + ")");
+                         std::to_string(got) + " < " + std::to_string(given) + ")");
   }
-  for (int i = in.numberofpoints; i < result.numberofpoints; ++i)
+  for (std::size_t i = given; i < got; ++i)
   {
-    out.points.emplace_back(result.pointlist[3 * i], result.pointlist[3 * i + 1],
-      result.pointlist[3 * i + 2]);
+    out.points.emplace_back(
+      result.points[3 * i], result.points[3 * i + 1], result.points[3 * i + 2]);
     out.surface.push_back(0);
   }
-  out.steinerPoints = std::size_t(result.numberofpoints - in.numberofpoints);
-  out.tetrahedra.resize(std::size_t(result.numberoftetrahedra));
+  out.steinerPoints = got - given;
+  out.tetrahedra.resize(result.tetrahedra.size() / 4);
   for (std::size_t e = 0; e < out.tetrahedra.size(); ++e)
   {
     auto& t = out.tetrahedra[e];
     for (int k = 0; k < 4; ++k)
     {
-      t[std::size_t(k)] = result.tetrahedronlist[4 * e + std::size_t(k)];
+      t[std::size_t(k)] = result.tetrahedra[4 * e + std::size_t(k)];
+      if (t[std::size_t(k)] < 0 || std::size_t(t[std::size_t(k)]) >= got)
+      {
+        throw FatVolumeError("TetGen returned a tetrahedron with a bad node index");
+      }
     }
     const auto& p = out.points;
     if ((p[std::size_t(t[1])] - p[std::size_t(t[0])])

@@ -1,6 +1,7 @@
 #include "MeshSelfIntersection.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
@@ -13,7 +14,7 @@
 namespace gravida
 {
 
-SelfIntersectionReport selfIntersections(const TriangleMesh& mesh)
+SelfIntersectionReport selfIntersections(const TriangleMesh& mesh, bool asSoup)
 {
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Point = Kernel::Point_3;
@@ -36,7 +37,18 @@ SelfIntersectionReport selfIntersections(const TriangleMesh& mesh)
   }
   if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
   {
-    return report;
+    if (!asSoup)
+    {
+      return report;
+    }
+    // Where more than two triangles share an edge, or a vertex's triangles form several fans,
+    // the points are duplicated (CGAL's orient_polygon_soup): the triangles that met there then
+    // touch at equal points, counted in `touching`.
+    PMP::orient_polygon_soup(points, faces);
+    if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
+    {
+      return report;
+    }
   }
   Mesh m;
   PMP::polygon_soup_to_polygon_mesh(points, faces, m);

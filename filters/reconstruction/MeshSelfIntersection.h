@@ -20,7 +20,9 @@ struct SelfIntersectionReport
   std::size_t touching = 0;
 };
 
-/// The pairs of triangles of `mesh` that intersect each other.
-SelfIntersectionReport selfIntersections(const TriangleMesh& mesh);
+/// The pairs of triangles of `mesh` that intersect each other. A mesh that is not manifold is not
+/// checked, unless `asSoup`: then its points are duplicated where it is not (the triangles that
+/// met there count as touching).
+SelfIntersectionReport selfIntersections(const TriangleMesh& mesh, bool asSoup = false);
 
 } // namespace gravida

@@ -69,21 +69,27 @@ TEST(FatCli, SupineLayerKeepsTheLayoutAndHoldsItsVolume)
   EXPECT_TRUE(report["settle"]["converged"].get<bool>());
   EXPECT_EQ(report["posture"], "supine");
   EXPECT_EQ(report["no_fat"]["source"], "default");
-  // The volume between the skins as prisms over the triangles: area times mean thickness.
+  // The volume between the skins as prisms over the triangles: the mean of the inner and outer
+  // areas times the mean lift along the triangle's normal.
   double prisms = 0;
   for (const auto& t : body.triangles)
   {
     const auto& a = body.points[std::size_t(t[0])];
     const auto& b = body.points[std::size_t(t[1])];
     const auto& c = body.points[std::size_t(t[2])];
+    // The lift across the triangle (along its normal), at its three corners.
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
     double thick = 0;
     for (int k = 0; k < 3; ++k)
     {
-      thick += (outer.points[std::size_t(t[std::size_t(k)])] - body.points[std::size_t(t[std::size_t(k)])])
-                 .norm() /
-               3;
+      const auto v = std::size_t(t[std::size_t(k)]);
+      thick += (outer.points[v] - body.points[v]).dot(n) / 3;
     }
-    prisms += 0.5 * (b - a).cross(c - a).norm() * thick;
+    const auto& a1 = outer.points[std::size_t(t[0])];
+    const auto& b1 = outer.points[std::size_t(t[1])];
+    const auto& c1 = outer.points[std::size_t(t[2])];
+    // The mean of the two faces' areas: exact to O(t^3) for a spherical shell.
+    prisms += 0.25 * ((b - a).cross(c - a).norm() + (b1 - a1).cross(c1 - a1).norm()) * thick;
   }
   const double ml = report["fat_volume_ml"].get<double>();
   EXPECT_GT(ml, 20.0);

@@ -94,25 +94,24 @@ TEST(FatBrush, NormalsAreTheSculptedSkinsBetweenApplications)
   const Vec analytic = Vec(-slope, 0, 1).normalized();
   const Vec n = s.normals()[v];
   EXPECT_GT(n.dot(analytic), std::cos(0.5 * M_PI / 180)) << n.transpose();
-  // The second application, on the slope, moves the skin along the brush's direction, the
-  // kernel-weighted mean of the normals after the first: tilted outward, not straight up.
+  // The second application, on the slope, moves each vertex by alpha w along the sculpted skin's
+  // normal there (the normals smoothed over about an edge length: within 1 degree of the
+  // analytic height field's), tilted outward, not straight up.
   const TriangleMesh first = s.sculpted();
-  const std::vector<Vec> normals = s.normals();
   const Vec centre = first.points[v];
-  Vec direction = Vec::Zero();
-  for (std::size_t i = 0; i < first.points.size(); ++i)
-  {
-    direction += wendlandKernel((first.points[i] - centre).norm(), h) * normals[i];
-  }
-  direction.normalize();
   s.apply(Vec(10, 0, 0), h, alpha);
   for (std::size_t i : { v, std::size_t(50 * 101 + 65), std::size_t(55 * 101 + 60) })
   {
     const Vec step = s.sculpted().points[i] - first.points[i];
-    const Vec expected = alpha * wendlandKernel((first.points[i] - centre).norm(), h) * direction;
-    EXPECT_LT((step - expected).norm(), 1e-12) << i;
+    EXPECT_NEAR(step.norm(), alpha * wendlandKernel((first.points[i] - centre).norm(), h), 1e-12)
+      << i;
+    const Vec p0 = s.original().points[i];
+    const double r0 = p0.head<2>().norm(), g = alpha *
+      (wendlandKernel(r0 + dr, h) - wendlandKernel(r0 - dr, h)) / (2 * dr);
+    const Vec slopeNormal = Vec(-g * p0.x() / r0, -g * p0.y() / r0, 1).normalized();
+    EXPECT_GT(step.normalized().dot(slopeNormal), std::cos(1.0 * M_PI / 180)) << i;
+    EXPECT_GT(step.x(), 0.1 * step.norm()) << i; // outward along the slope
   }
-  EXPECT_GT(direction.x(), 0.1); // outward along the slope
 }
 
 TEST(FatBrush, RemovingNeverGoesBelowTheOriginalSkin)
