@@ -196,6 +196,19 @@ TetGenResult tetrahedralizeIsolated(const std::string& switches, tetgenio& in)
   return r;
 }
 
+// "(x, y, z) mm" of a report's first crossing, LPS.
+std::string where(const SelfIntersectionReport& r)
+{
+  char text[96];
+  std::snprintf(text,
+    sizeof(text),
+    "(%.0f, %.0f, %.0f) mm",
+    r.firstCrossing.x(),
+    r.firstCrossing.y(),
+    r.firstCrossing.z());
+  return text;
+}
+
 double signedVolumeAbout(const TriangleMesh& m, const Eigen::Vector3d& o)
 {
   double v = 0;
@@ -489,14 +502,16 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     {
       throw FatVolumeError("the skin under the layer crosses itself (" +
                            std::to_string(i.pairs - i.touching) +
-                           " pairs of its triangles): no volume can be meshed on it");
+                           " pairs of its triangles, the first near " + where(i) +
+                           "): no volume can be meshed on it");
     }
     if (o.checked && o.pairs > i.pairs)
     {
       throw FatVolumeError("the sculpted skin folds over itself: " +
                            std::to_string(o.pairs - i.pairs) +
-                           " pairs of its triangles cross (a stroke too deep for the skin's "
-                           "curvature there); use a smaller depth or a larger radius");
+                           " pairs of its triangles cross, the first near " + where(o) +
+                           " (a stroke too deep for the skin's curvature there, or a skin "
+                           "irregular there: smooth it); use a smaller depth or a larger radius");
     }
     // The closed surface TetGen is given (a manifold unless no-fat marks pinch it): the sculpted
     // sheet must not pass through the skin under it.
@@ -508,8 +523,9 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     {
       throw FatVolumeError("the sculpted skin passes through the skin under it: " +
                            std::to_string(c.pairs - c.touching) +
-                           " pairs of the layer's triangles cross (a stroke too deep for the "
-                           "skin's curvature there); use a smaller depth or a larger radius");
+                           " pairs of the layer's triangles cross, the first near " + where(c) +
+                           " (a stroke too deep for the skin's curvature there, or a skin "
+                           "irregular there: smooth it); use a smaller depth or a larger radius");
     }
   }
   const TetGenResult result = tetrahedralizeIsolated(switches, in);

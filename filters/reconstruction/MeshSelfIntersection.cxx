@@ -56,6 +56,7 @@ SelfIntersectionReport selfIntersections(const TriangleMesh& mesh, bool asSoup)
   PMP::self_intersections<CGAL::Parallel_if_available_tag>(m, std::back_inserter(pairs));
   report.checked = true;
   report.pairs = pairs.size();
+  bool located = false;
   for (const auto& [f, g] : pairs)
   {
     std::vector<Point> a, b;
@@ -68,6 +69,19 @@ SelfIntersectionReport selfIntersections(const TriangleMesh& mesh, bool asSoup)
       for (const Point& q : b)
         touch = touch || p == q;
     report.touching += touch ? 1 : 0;
+    if (!touch && !located)
+    {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto* t : { &a, &b })
+      {
+        for (const Point& p : *t)
+        {
+          c += Eigen::Vector3d(p.x(), p.y(), p.z()) / double(a.size() + b.size());
+        }
+      }
+      report.firstCrossing = c;
+      located = true;
+    }
   }
   return report;
 }

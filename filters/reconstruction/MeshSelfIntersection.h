@@ -18,6 +18,9 @@ struct SelfIntersectionReport
   /// Of those, pairs with a vertex at the very same place (two vertices of one position, not
   /// shared): they touch there, which CGAL counts as an intersection.
   std::size_t touching = 0;
+  /// Where the first pair that does not touch lies (the centroid of its two triangles), when
+  /// there is one (pairs > touching).
+  Eigen::Vector3d firstCrossing{ 0, 0, 0 };
 };
 
 /// The pairs of triangles of `mesh` that intersect each other. A mesh that is not manifold is not
