@@ -23,21 +23,13 @@
 namespace fs = std::filesystem;
 using namespace gravida;
 using gravida::testing::gravidaRun;
+using gravida::testing::readJson;
+using gravida::testing::scratch;
 using gravida::testing::model12;
 using gravida::testing::standing12;
 
 namespace
 {
-fs::path scratch(const std::string& name)
-{
-  return gravida::testing::scratchPath("simulate", name);
-}
-
-nlohmann::json readJson(const fs::path& file)
-{
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
-}
 
 const std::string strokes = std::string(GRAVIDA_SOURCE_DIR) + "/examples/fat/belly.strokes.json";
 

@@ -17,6 +17,7 @@
 #include <random>
 
 using namespace gravida;
+using gravida::testing::forcesOf;
 using gravida::testing::hexBeam;
 
 namespace
@@ -36,14 +37,6 @@ HexahedronNodes unitCube()
   return n;
 }
 
-// A one-cell FEM in a system; returns the forces at the given node positions.
-Eigen::VectorXd forcesOf(CorotationalHexahedronFem& fem, const Eigen::VectorXd& x)
-{
-  fem.update(x);
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(x.size());
-  fem.addForce(f);
-  return f;
-}
 
 Eigen::Matrix3d randomRotation(std::mt19937& rng)
 {

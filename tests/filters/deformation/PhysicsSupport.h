@@ -19,6 +19,16 @@ namespace gravida
 namespace testing
 {
 
+/// A force field's forces at the given node positions (an update, then addForce from zero).
+template<typename Field>
+Eigen::VectorXd forcesOf(Field& field, const Eigen::VectorXd& x)
+{
+  field.update(x);
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(x.size());
+  field.addForce(f);
+  return f;
+}
+
 /// A box of nx x ny x nz hexahedra of size (lx, ly, lz) / n from `origin`; node (i, j, k) is
 /// i + (nx + 1) * (j + (ny + 1) * k).
 struct HexBeam

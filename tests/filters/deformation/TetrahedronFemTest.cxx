@@ -16,6 +16,7 @@
 #include <random>
 
 using namespace gravida;
+using gravida::testing::forcesOf;
 using gravida::testing::hexBeam;
 using gravida::testing::kuhnTetrahedra;
 
@@ -36,13 +37,6 @@ Eigen::VectorXd stack(const std::vector<Eigen::Vector3d>& p)
   return x;
 }
 
-Eigen::VectorXd forcesOf(CorotationalTetrahedronFem& fem, const Eigen::VectorXd& x)
-{
-  fem.update(x);
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(x.size());
-  fem.addForce(f);
-  return f;
-}
 } // namespace
 
 TEST(TetrahedronFem, PatchTestAnyUniformStrainGivesTheForcesOfItsStress)
