@@ -15,6 +15,7 @@ add_library(gravida_gui
   LandmarkPanel.cxx
   PhantomDialog.cxx
   PosturePanel.cxx
+  FatPanel.cxx
   ReconstructionPanel.cxx
   LandmarkCommands.cxx
   MainWindow.cxx

@@ -9,6 +9,7 @@
 #include "LandmarkPanel.h"
 #include "PhantomDialog.h"
 #include "PosturePanel.h"
+#include "FatPanel.h"
 #include "ReconstructionPanel.h"
 #include "Scene.h"
 #include "SliceView.h"
@@ -74,19 +75,21 @@ MainWindow::MainWindow(QWidget* parent)
   toolDock->setObjectName("toolDock");
   toolDock->setWidget(Tools);
   addDockWidget(Qt::RightDockWidgetArea, toolDock);
-  // One tab per tool; later stages (physics, fat brush, voxel model) add theirs here.
+  // One tab per tool; later stages (the voxel model) add theirs here.
   Display = new DisplayPanel(TheScene, Views->volume(), this);
   Landmarks =
     new LandmarkPanel(TheScene, { Views->slice(0), Views->slice(1), Views->slice(2) }, this);
   Reconstruction = new ReconstructionPanel(TheScene, this);
   Embedding = new EmbeddingPanel(TheScene, this);
   Posture = new PosturePanel(TheScene, this);
+  Fat = new FatPanel(TheScene, Views->volume(), this);
   // Each in a scroll area, so that the panel may be narrower than its forms.
   for (const auto& [panel, name] : { std::pair<QWidget*, const char*>{ Display, "Display" },
          { Landmarks, "Landmarks" },
          { Reconstruction, "Reconstruct" },
          { Embedding, "Embed" },
-         { Posture, "Posture" } })
+         { Posture, "Posture" },
+         { Fat, "Fat" } })
   {
     auto* scroll = new QScrollArea(Tools);
     scroll->setWidget(panel);

@@ -29,6 +29,7 @@ namespace gravida
 class DataPanel;
 class DisplayPanel;
 class EmbeddingPanel;
+class FatPanel;
 class LandmarkPanel;
 class PosturePanel;
 class ReconstructionPanel;
@@ -56,6 +57,7 @@ public:
   ReconstructionPanel* reconstructionPanel() const { return Reconstruction; }
   EmbeddingPanel* embeddingPanel() const { return Embedding; }
   PosturePanel* posturePanel() const { return Posture; }
+  FatPanel* fatPanel() const { return Fat; }
   /// Brings a tool panel's tab to the front.
   void showTool(QWidget* panel);
   /// File > Generate a phantom: the dialog, then runPhantomJob in the background, then opening.
@@ -115,6 +117,7 @@ private:
   ReconstructionPanel* Reconstruction = nullptr;
   EmbeddingPanel* Embedding = nullptr;
   PosturePanel* Posture = nullptr;
+  FatPanel* Fat = nullptr;
   QLabel *LpsLabel = nullptr, *RasLabel = nullptr, *ValueLabel = nullptr, *TissueLabel = nullptr;
   QProgressBar* Progress = nullptr;
   QPushButton* CancelButton = nullptr;

@@ -5,6 +5,7 @@
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkCellPicker.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -29,6 +30,7 @@
 #include <vtkTextProperty.h>
 
 #include <QEvent>
+#include <QMouseEvent>
 #include <QTimer>
 
 #include <algorithm>
@@ -387,13 +389,81 @@ void VolumeView::mousePressEvent(QMouseEvent* e)
   ViewWidget::mousePressEvent(e);
 }
 
+QPoint VolumeView::widgetPosition(const Eigen::Vector3d& lps)
+{
+  renderNow();
+  Renderer->SetWorldPoint(lps.x(), lps.y(), lps.z(), 1.0);
+  Renderer->WorldToDisplay();
+  const double* d = Renderer->GetDisplayPoint();
+  const double ratio = devicePixelRatioF();
+  const int* size = renderWindow()->GetSize();
+  return QPoint(int(std::lround(d[0] / ratio)), int(std::lround((size[1] - 1 - d[1]) / ratio)));
+}
+
+int VolumeView::pickAt(const QPoint& position, Eigen::Vector3d& point)
+{
+  renderNow();
+  const double ratio = devicePixelRatioF();
+  const int* size = renderWindow()->GetSize();
+  vtkNew<vtkCellPicker> picker;
+  picker->SetTolerance(0.0005);
+  // The scene's meshes only (not the slice planes), as they are shown.
+  picker->PickFromListOn();
+  for (const auto& [id, actor] : Actors)
+  {
+    if (actor->GetVisibility())
+    {
+      picker->AddPickList(actor);
+    }
+  }
+  if (!picker->Pick(position.x() * ratio, size[1] - 1 - position.y() * ratio, 0, Renderer))
+  {
+    return -1;
+  }
+  for (const auto& [id, actor] : Actors)
+  {
+    if (actor.Get() == picker->GetActor())
+    {
+      const double* p = picker->GetPickPosition();
+      point = Eigen::Vector3d(p[0], p[1], p[2]);
+      return id;
+    }
+  }
+  return -1;
+}
+
 bool VolumeView::eventFilter(QObject* watched, QEvent* e)
 {
   // The camera is VTK's (the native window's events go on to its interactor); a click still
-  // makes this the active pane.
-  if (watched == embeddedOpenGLWindow() && e->type() == QEvent::MouseButtonPress)
+  // makes this the active pane. In brush mode the left button picks instead.
+  if (watched == embeddedOpenGLWindow())
   {
-    emit activated(this);
+    if (e->type() == QEvent::MouseButtonPress)
+    {
+      emit activated(this);
+    }
+    const auto* mouse = dynamic_cast<const QMouseEvent*>(e);
+    if (PickMode && mouse &&
+        ((e->type() == QEvent::MouseButtonPress && mouse->button() == Qt::LeftButton) ||
+          (e->type() == QEvent::MouseMove && Picking) ||
+          (e->type() == QEvent::MouseButtonRelease && mouse->button() == Qt::LeftButton)))
+    {
+      if (e->type() == QEvent::MouseButtonRelease)
+      {
+        Picking = false;
+        emit pickReleased();
+        return true;
+      }
+      const bool first = e->type() == QEvent::MouseButtonPress;
+      Picking = true;
+      Eigen::Vector3d p;
+      const int id = pickAt(mouse->pos(), p);
+      if (id >= 0)
+      {
+        emit picked(id, p, first);
+      }
+      return true;
+    }
   }
   return ViewWidget::eventFilter(watched, e);
 }

@@ -10,6 +10,9 @@
 
 #include "ViewWidget.h"
 #include <QElapsedTimer>
+#include <QPoint>
+
+#include <Eigen/Core>
 
 #include <vtkSmartPointer.h>
 
@@ -51,8 +54,22 @@ public:
   /// Distances shown by the colour bar run over +-this (mm).
   double distanceRange = 5.0;
 
+  /// Brush mode (the fat tool): a left press and drag on a mesh emits picked() under the mouse
+  /// instead of turning the camera; the other buttons still pan and zoom.
+  void setPickMode(bool on) { PickMode = on; }
+  bool pickMode() const { return PickMode; }
+  /// The visible mesh surface under a point of the view (widget pixels, origin top left): its
+  /// object and the LPS point, or -1 when the ray meets no mesh.
+  int pickAt(const QPoint& position, Eigen::Vector3d& point);
+  /// Where an LPS point appears in the view (widget pixels, origin top left).
+  QPoint widgetPosition(const Eigen::Vector3d& lps);
+
 signals:
   void activated(VolumeView* view);
+  /// In brush mode: a point on a mesh under the mouse (`first` at the press, then while dragging).
+  void picked(int objectId, const Eigen::Vector3d& point, bool first);
+  /// In brush mode: the button was released.
+  void pickReleased();
 
 protected:
   bool eventFilter(QObject* watched, QEvent* e) override;
@@ -72,6 +89,7 @@ private:
   vtkSmartPointer<vtkScalarBarActor> ColourBar;
   vtkSmartPointer<vtkLookupTable> DistanceColours;
   bool ShowPlanes = true, ShowPictures = false;
+  bool PickMode = false, Picking = false;
   bool CameraFitted = false;
   QTimer* Timer = nullptr;
   QElapsedTimer SinceRender;

@@ -1,0 +1,574 @@
+#include "FatPanel.h"
+
+#include "BackgroundJob.h"
+#include "DataLoader.h"
+#include "DefaultFatMarks.h"
+#include "FatStrokesIO.h"
+#include "MainWindow.h"
+#include "Scene.h"
+#include "VolumeView.h"
+#include "WomanBody.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QTextBrowser>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace gravida
+{
+
+FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
+  : QWidget(window)
+  , TheScene(scene)
+  , View(view)
+  , Window(window)
+{
+  setObjectName("fatPanel");
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  Body = new QComboBox(this);
+  Body->setObjectName("fatBody");
+  NoFat = new QComboBox(this);
+  NoFat->addItem("default lines (built-in body)", "default");
+  NoFat->addItem("none", "none");
+  NoFat->addItem("from a file...", "file");
+  Radius = new QDoubleSpinBox(this);
+  Radius->setRange(1, 200);
+  Radius->setValue(30);
+  Radius->setSuffix(" mm");
+  Depth = new QDoubleSpinBox(this);
+  Depth->setRange(-20, 20);
+  Depth->setDecimals(2);
+  Depth->setSingleStep(0.25);
+  Depth->setValue(1.0);
+  Depth->setSuffix(" mm");
+  Brush = new QCheckBox("brush on the body (left drag in 3-D)", this);
+  Brush->setObjectName("fatBrush");
+  PostureChoice = new QComboBox(this);
+  PostureChoice->addItem("standing", int(Posture::Standing));
+  PostureChoice->addItem("supine", int(Posture::Supine));
+  Settle = new QCheckBox("settle under gravity", this);
+  Settle->setChecked(true);
+  form->addRow("Body", Body);
+  form->addRow("No-fat marks", NoFat);
+  form->addRow("Radius", Radius);
+  form->addRow("Depth per point", Depth);
+  form->addRow("", Brush);
+  form->addRow("Gravity", PostureChoice);
+  form->addRow("", Settle);
+  layout->addLayout(form);
+  auto* strokeButtons = new QHBoxLayout;
+  UndoButton = new QPushButton("Undo stroke", this);
+  ClearButton = new QPushButton("Clear", this);
+  LoadStrokesButton = new QPushButton("Load strokes...", this);
+  SaveStrokesButton = new QPushButton("Save strokes...", this);
+  for (auto* b : { UndoButton, ClearButton, LoadStrokesButton, SaveStrokesButton })
+  {
+    strokeButtons->addWidget(b);
+  }
+  layout->addLayout(strokeButtons);
+  BuildButton = new QPushButton("Build layer (TetGen, FEM)", this);
+  BuildButton->setObjectName("fatBuild");
+  layout->addWidget(BuildButton);
+  Status = new QLabel("no strokes", this);
+  Status->setObjectName("fatStatus");
+  Status->setWordWrap(true);
+  layout->addWidget(Status);
+  Results = new QTextBrowser(this);
+  Results->setObjectName("fatResults");
+  layout->addWidget(Results, 1);
+  Redraw = new QTimer(this);
+  Redraw->setSingleShot(true);
+  Redraw->setInterval(60);
+  connect(Redraw, &QTimer::timeout, this, [this] { pushGeometry(); });
+
+  connect(Brush, &QCheckBox::toggled, this, [this](bool on) { setBrushing(on); });
+  connect(View,
+    &VolumeView::picked,
+    this,
+    [this](int id, const Eigen::Vector3d& p, bool first)
+    {
+      if (id == BodyId || BodyId < 0)
+      {
+        brushAt(p, first);
+      }
+    });
+  connect(UndoButton, &QPushButton::clicked, this, [this] { undoStroke(); });
+  connect(ClearButton, &QPushButton::clicked, this, [this] { clearStrokes(); });
+  connect(Body,
+    &QComboBox::currentTextChanged,
+    this,
+    [this]
+    {
+      // The body left shows its skin again.
+      if (Sculpture && OriginalId >= 0)
+      {
+        TheScene->setMeshGeometry(
+          OriginalId, *makeMeshObject("body", MeshRole::Body, Original, Group));
+      }
+      Sculpture.reset();
+      Strokes.clear();
+      OriginalId = -1;
+      showStatus("no strokes");
+    });
+  connect(NoFat,
+    QOverload<int>::of(&QComboBox::activated),
+    this,
+    [this](int)
+    {
+      if (NoFat->currentData().toString() == "file")
+      {
+        const QString file =
+          QFileDialog::getOpenFileName(this, "No-fat marks", QString(), "JSON (*.json)");
+        if (file.isEmpty())
+        {
+          NoFat->setCurrentIndex(0);
+          return;
+        }
+        setNoFat(file);
+      }
+      else
+      {
+        setNoFat(NoFat->currentData().toString());
+      }
+    });
+  connect(SaveStrokesButton,
+    &QPushButton::clicked,
+    this,
+    [this]
+    {
+      const QString file =
+        QFileDialog::getSaveFileName(this, "Save the strokes", "strokes.json", "JSON (*.json)");
+      if (file.isEmpty())
+      {
+        return;
+      }
+      try
+      {
+        writeFatStrokes(file.toStdString(), Strokes);
+      }
+      catch (const std::exception& e)
+      {
+        Window->reportError(e.what());
+      }
+    });
+  connect(LoadStrokesButton,
+    &QPushButton::clicked,
+    this,
+    [this]
+    {
+      const QString file =
+        QFileDialog::getOpenFileName(this, "Load strokes", QString(), "JSON (*.json)");
+      if (file.isEmpty())
+      {
+        return;
+      }
+      try
+      {
+        const auto loaded = readFatStrokes(file.toStdString());
+        startSculpture();
+        for (const auto& s : loaded)
+        {
+          Sculpture->apply(s);
+          Strokes.push_back(s);
+        }
+        Dirty = true;
+        pushGeometry();
+      }
+      catch (const std::exception& e)
+      {
+        Window->reportError(e.what());
+      }
+    });
+  connect(BuildButton, &QPushButton::clicked, this, [this] { buildLayer(Settle->isChecked()); });
+  connect(scene, &Scene::objectsAdded, this, &FatPanel::syncChoices);
+  connect(scene, &Scene::objectRemoved, this, &FatPanel::syncChoices);
+  syncChoices();
+}
+
+FatPanel::~FatPanel() = default;
+
+QStringList FatPanel::bodyGroups() const
+{
+  std::set<std::string> groups;
+  for (const auto& o : TheScene->objects())
+  {
+    if (o->kind == ObjectKind::Mesh && o->role == MeshRole::Body && o->mesh)
+    {
+      groups.insert(o->group);
+    }
+  }
+  QStringList out;
+  for (const auto& g : groups)
+  {
+    out << QString::fromStdString(g);
+  }
+  return out;
+}
+
+void FatPanel::syncChoices()
+{
+  const QString current = Body->currentText();
+  Body->blockSignals(true);
+  Body->clear();
+  Body->addItems(bodyGroups());
+  if (Body->findText(current) >= 0)
+  {
+    Body->setCurrentText(current);
+  }
+  else if (Body->count() > 0)
+  {
+    Body->setCurrentIndex(Body->count() - 1);
+  }
+  Body->blockSignals(false);
+  if (Body->currentText() != current)
+  {
+    Sculpture.reset();
+    Strokes.clear();
+  }
+}
+
+void FatPanel::selectBody(const QString& group)
+{
+  Body->setCurrentText(group);
+}
+
+void FatPanel::setBrush(double radiusMm, double depthMm)
+{
+  Radius->setValue(radiusMm);
+  Depth->setValue(depthMm);
+}
+
+void FatPanel::setBrushing(bool on)
+{
+  if (Brush->isChecked() != on)
+  {
+    Brush->setChecked(on);
+  }
+  View->setPickMode(on);
+  showStatus(on ? "brush: drag on the body in the 3-D view" : "brush off");
+}
+
+void FatPanel::setNoFat(const QString& source)
+{
+  try
+  {
+    if (source == "none")
+    {
+      Marks = {};
+      NoFat->setCurrentIndex(1);
+    }
+    else if (source == "default")
+    {
+      Marks = defaultNoFatMarks(WomanBody());
+      NoFat->setCurrentIndex(0);
+    }
+    else
+    {
+      Marks = readNoFatMarks(source.toStdString());
+      NoFat->setCurrentIndex(2);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    Window->reportError(e.what());
+    return;
+  }
+  // The marks change the sculpture: replay the strokes on them.
+  const auto strokes = Strokes;
+  Sculpture.reset();
+  Strokes.clear();
+  if (!strokes.empty())
+  {
+    startSculpture();
+    for (const auto& s : strokes)
+    {
+      Sculpture->apply(s);
+      Strokes.push_back(s);
+    }
+    Dirty = true;
+    pushGeometry();
+  }
+}
+
+void FatPanel::startSculpture()
+{
+  Group = Body->currentText().toStdString();
+  BodyId = -1;
+  for (const auto& o : TheScene->objects())
+  {
+    if (o->kind == ObjectKind::Mesh && o->role == MeshRole::Body && o->group == Group && o->mesh)
+    {
+      BodyId = o->id;
+      // The skin as it was before any sculpting (the scene's body shows the sculpted one).
+      if (OriginalId != BodyId)
+      {
+        Original = *o->mesh;
+        OriginalId = BodyId;
+        Sculpture.reset();
+      }
+      break;
+    }
+  }
+  if (BodyId < 0)
+  {
+    throw std::invalid_argument("open a body (a model folder or the built-in body) first");
+  }
+  if (!Sculpture)
+  {
+    if (NoFat->currentData().toString() == "default" && Marks.points.empty() &&
+        Marks.lines.empty())
+    {
+      Marks = defaultNoFatMarks(WomanBody());
+    }
+    Sculpture = std::make_unique<FatSculpture>(Original);
+    Sculpture->markNoFat(Marks);
+  }
+}
+
+bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first)
+{
+  try
+  {
+    startSculpture();
+  }
+  catch (const std::exception& e)
+  {
+    Window->reportError(QString("fat: ") + e.what());
+    return false;
+  }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& p : Original.points)
+  {
+    nearest = std::min(nearest, (p - point).squaredNorm());
+  }
+  if (!(std::sqrt(nearest) <= Radius->value()))
+  {
+    showStatus("that point is not on the body");
+    return false;
+  }
+  if (first || Strokes.empty())
+  {
+    Strokes.push_back({ {}, Radius->value(), Depth->value() });
+  }
+  FatStroke& s = Strokes.back();
+  // A drag gives a point per mouse event, however far the mouse went: the stroke is filled in
+  // along the way, a point every quarter radius (applied at the skin vertex nearest to each).
+  std::vector<Eigen::Vector3d> points{ point };
+  if (!s.points.empty())
+  {
+    const Eigen::Vector3d from = s.points.back();
+    const int steps = int(std::ceil((point - from).norm() / (0.25 * s.radius)));
+    points.clear();
+    for (int k = 1; k <= steps; ++k)
+    {
+      points.push_back(from + (point - from) * (double(k) / steps));
+    }
+  }
+  for (const auto& q : points)
+  {
+    s.points.push_back(q);
+    Sculpture->apply(q, s.radius, s.depth);
+  }
+  Dirty = true;
+  if (!Redraw->isActive())
+  {
+    Redraw->start();
+  }
+  return true;
+}
+
+void FatPanel::undoStroke()
+{
+  if (Strokes.empty())
+  {
+    return;
+  }
+  Strokes.pop_back();
+  const auto strokes = Strokes;
+  Sculpture.reset();
+  startSculpture();
+  for (const auto& s : strokes)
+  {
+    Sculpture->apply(s);
+  }
+  Dirty = true;
+  pushGeometry();
+}
+
+void FatPanel::clearStrokes()
+{
+  Strokes.clear();
+  if (Sculpture)
+  {
+    Sculpture.reset();
+    startSculpture();
+    Dirty = true;
+    pushGeometry();
+  }
+}
+
+const TriangleMesh* FatPanel::sculpted() const
+{
+  return Sculpture ? &Sculpture->sculpted() : nullptr;
+}
+
+void FatPanel::pushGeometry()
+{
+  if (!Dirty || !Sculpture || BodyId < 0)
+  {
+    return;
+  }
+  Dirty = false;
+  const auto object = makeMeshObject("body", MeshRole::Body, Sculpture->sculpted(), Group);
+  TheScene->setMeshGeometry(BodyId, *object);
+  const auto t = Sculpture->thickness();
+  std::size_t points = 0;
+  for (const auto& s : Strokes)
+  {
+    points += s.points.size();
+  }
+  showStatus(QString("%1 strokes, %2 applications; fat up to %3 mm")
+               .arg(Strokes.size())
+               .arg(points)
+               .arg(t.empty() ? 0.0 : *std::max_element(t.begin(), t.end()), 0, 'f', 1));
+}
+
+void FatPanel::showStatus(const QString& text)
+{
+  Status->setText(text);
+}
+
+bool FatPanel::buildLayer(bool settle)
+{
+  try
+  {
+    startSculpture();
+  }
+  catch (const std::exception& e)
+  {
+    Window->reportError(QString("fat: ") + e.what());
+    return false;
+  }
+  if (Strokes.empty())
+  {
+    Window->reportError("fat: sculpt some fat first (Brush, or Load strokes)");
+    return false;
+  }
+  auto skin = std::make_shared<const TriangleMesh>(Original);
+  auto strokes = std::make_shared<const std::vector<FatStroke>>(Strokes);
+  auto marks = std::make_shared<const NoFatMarks>(Marks);
+  FatLayerOptions options;
+  options.settle = settle;
+  options.settling.gravity = gravityInPosture(Posture(PostureChoice->currentData().toInt()));
+  auto result = std::make_shared<std::optional<FatLayerResult>>();
+  auto error = std::make_shared<std::string>();
+  auto layer = std::make_shared<SceneObjectPtr>();
+  const std::string group = Group;
+  BuildButton->setEnabled(false);
+  showStatus("building the layer ...");
+  const bool started = Window->runJob(
+    "fat layer",
+    [=](const ProgressCallback& progress)
+    {
+      try
+      {
+        *result = buildFatLayer(*skin, *strokes, *marks, options, progress);
+        // The layer's outer sheet, where the fat is thicker than half a millimetre.
+        TriangleMesh sheet;
+        sheet.points = (*result)->outer.points;
+        for (const auto& t : (*result)->outer.triangles)
+        {
+          if ((*result)->thickness[std::size_t(t[0])] > 0.5 ||
+              (*result)->thickness[std::size_t(t[1])] > 0.5 ||
+              (*result)->thickness[std::size_t(t[2])] > 0.5)
+          {
+            sheet.triangles.push_back(t);
+          }
+        }
+        if (!sheet.triangles.empty())
+        {
+          *layer = makeMeshObject("subcutaneous fat", MeshRole::Tissue, std::move(sheet), group);
+        }
+      }
+      catch (const JobCancelled&)
+      {
+        throw;
+      }
+      catch (const std::exception& e)
+      {
+        *error = e.what();
+      }
+    },
+    [this, result, error, layer]
+    {
+      BuildButton->setEnabled(true);
+      if (!error->empty())
+      {
+        showStatus(QString("the layer could not be built: ") + error->c_str());
+        Window->reportError(QString("fat: ") + error->c_str());
+        emit built(false);
+        return;
+      }
+      Result = *result;
+      const FatLayerResult& r = *Result;
+      if (LayerId >= 0)
+      {
+        TheScene->remove(LayerId);
+        LayerId = -1;
+      }
+      if (*layer)
+      {
+        (*layer)->color = { 230 / 255.0, 220 / 255.0, 150 / 255.0 };
+        TheScene->add({ *layer });
+        LayerId = (*layer)->id;
+      }
+      QString text = QString("<p><b>%1 ml</b> between the skins; %2 tetrahedra holding %3 ml "
+                             "(min dihedral %4 deg, max radius-edge %5)</p>")
+                       .arg(r.betweenVolume / 1000, 0, 'f', 2)
+                       .arg(r.volume.tetrahedra.size())
+                       .arg(r.volume.tetrahedraVolume / 1000, 0, 'f', 2)
+                       .arg(r.volume.minDihedralDegrees, 0, 'f', 3)
+                       .arg(r.volume.maxRadiusEdgeRatio, 0, 'f', 0);
+      if (r.settled)
+      {
+        const auto& s = *r.settled;
+        text += QString("<p>settled: %1 in %2 steps (%3 s); centroid moved (%4, %5, %6) mm, "
+                        "largest motion %7 mm</p>")
+                  .arg(s.settle.converged ? "converged" : "NOT converged")
+                  .arg(s.settle.steps)
+                  .arg(s.seconds, 0, 'f', 2)
+                  .arg(s.centroidShift.x(), 0, 'f', 3)
+                  .arg(s.centroidShift.y(), 0, 'f', 3)
+                  .arg(s.centroidShift.z(), 0, 'f', 3)
+                  .arg(s.maxDisplacement, 0, 'f', 2);
+      }
+      for (const auto& w : r.warnings)
+      {
+        text += QString("<p>warning: %1</p>").arg(QString::fromStdString(w).toHtmlEscaped());
+      }
+      Results->setHtml(text);
+      showStatus("layer built");
+      emit built(true);
+    });
+  if (!started)
+  {
+    BuildButton->setEnabled(true);
+    showStatus("another job is running");
+  }
+  return started;
+}
+
+} // namespace gravida
