@@ -5,6 +5,7 @@
 // in the background (its tetrahedra hold the volume between the skins within 1 %, and it is shown).
 #include "AnalyticMeshes.h"
 #include "PhysicsSupport.h"
+#include "TrunkModel.h"
 #include "TestSupport.h"
 
 #include "DataLoader.h"
@@ -29,13 +30,7 @@ namespace
 {
 const fs::path& modelFolder()
 {
-  static const fs::path dir = []
-  {
-    const fs::path d = gravida::testing::scratchPath("fat-gui", "trunk");
-    writeModelFolder(d, gravida::testing::sphereInTrunkModel());
-    return d;
-  }();
-  return dir;
+  return gravida::testing::trunkModelFolder("fat-gui");
 }
 } // namespace
 

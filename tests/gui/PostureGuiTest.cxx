@@ -4,6 +4,7 @@
 // points back to what was read.
 #include "AnalyticMeshes.h"
 #include "PhysicsSupport.h"
+#include "TrunkModel.h"
 #include "TestSupport.h"
 
 #include "BackgroundJob.h"
@@ -29,13 +30,7 @@ namespace
 {
 const fs::path& modelFolder()
 {
-  static const fs::path dir = []
-  {
-    const fs::path d = gravida::testing::scratchPath("posture-gui", "trunk");
-    writeModelFolder(d, gravida::testing::sphereInTrunkModel());
-    return d;
-  }();
-  return dir;
+  return gravida::testing::trunkModelFolder("posture-gui");
 }
 
 template<typename Condition>
