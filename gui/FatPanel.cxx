@@ -112,15 +112,7 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
     this,
     [this]
     {
-      // The body left shows its skin again.
-      if (Sculpture && OriginalId >= 0)
-      {
-        TheScene->setMeshGeometry(
-          OriginalId, *makeMeshObject("body", MeshRole::Body, Original, Group));
-      }
-      Sculpture.reset();
-      Strokes.clear();
-      OriginalId = -1;
+      leaveBody();
       showStatus("no strokes");
     });
   connect(NoFat,
@@ -235,9 +227,20 @@ void FatPanel::syncChoices()
   Body->blockSignals(false);
   if (Body->currentText() != current)
   {
-    Sculpture.reset();
-    Strokes.clear();
+    leaveBody();
   }
+}
+
+void FatPanel::leaveBody()
+{
+  // The body left shows its skin again (if it is still there).
+  if (Sculpture && OriginalId >= 0 && TheScene->find(OriginalId))
+  {
+    TheScene->setMeshGeometry(OriginalId, *makeMeshObject("body", MeshRole::Body, Original, Group));
+  }
+  Sculpture.reset();
+  Strokes.clear();
+  OriginalId = -1;
 }
 
 void FatPanel::selectBody(const QString& group)
@@ -379,6 +382,15 @@ bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first)
   }
   for (const auto& q : points)
   {
+    double d2 = std::numeric_limits<double>::infinity();
+    for (const auto& o : Original.points)
+    {
+      d2 = std::min(d2, (o - q).squaredNorm());
+    }
+    if (!(std::sqrt(d2) <= s.radius))
+    {
+      continue; // a chord through the body: gravida fat would refuse it
+    }
     s.points.push_back(q);
     Sculpture->apply(q, s.radius, s.depth);
   }
@@ -567,6 +579,21 @@ bool FatPanel::buildLayer(bool settle)
   {
     BuildButton->setEnabled(true);
     showStatus("another job is running");
+  }
+  else if (BackgroundJob* job = Window->currentJob())
+  {
+    // Cancelled: neither done nor failed runs.
+    connect(job,
+      &BackgroundJob::finished,
+      this,
+      [this](bool, bool cancelled)
+      {
+        if (cancelled)
+        {
+          BuildButton->setEnabled(true);
+          showStatus("cancelled");
+        }
+      });
   }
   return started;
 }

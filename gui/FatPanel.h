@@ -71,6 +71,7 @@ signals:
 
 private:
   void startSculpture();
+  void leaveBody();
   void pushGeometry();
   void showStatus(const QString& text);
   void syncChoices();

@@ -445,7 +445,7 @@ bool VolumeView::eventFilter(QObject* watched, QEvent* e)
     const auto* mouse = dynamic_cast<const QMouseEvent*>(e);
     if (PickMode && mouse &&
         ((e->type() == QEvent::MouseButtonPress && mouse->button() == Qt::LeftButton) ||
-          (e->type() == QEvent::MouseMove && Picking) ||
+          (e->type() == QEvent::MouseMove && Picking && (mouse->buttons() & Qt::LeftButton)) ||
           (e->type() == QEvent::MouseButtonRelease && mouse->button() == Qt::LeftButton)))
     {
       if (e->type() == QEvent::MouseButtonRelease)
@@ -454,15 +454,25 @@ bool VolumeView::eventFilter(QObject* watched, QEvent* e)
         emit pickReleased();
         return true;
       }
-      const bool first = e->type() == QEvent::MouseButtonPress;
-      Picking = true;
+      if (e->type() == QEvent::MouseButtonPress)
+      {
+        Picking = true;
+        PickedInDrag = false;
+      }
       Eigen::Vector3d p;
       const int id = pickAt(mouse->pos(), p);
       if (id >= 0)
       {
-        emit picked(id, p, first);
+        // The first point that lands on a mesh starts the stroke, wherever the press was.
+        emit picked(id, p, !PickedInDrag);
+        PickedInDrag = true;
       }
       return true;
+    }
+    if (Picking && mouse && e->type() == QEvent::MouseMove && !(mouse->buttons() & Qt::LeftButton))
+    {
+      Picking = false; // released outside the view
+      emit pickReleased();
     }
   }
   return ViewWidget::eventFilter(watched, e);

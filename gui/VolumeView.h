@@ -89,7 +89,7 @@ private:
   vtkSmartPointer<vtkScalarBarActor> ColourBar;
   vtkSmartPointer<vtkLookupTable> DistanceColours;
   bool ShowPlanes = true, ShowPictures = false;
-  bool PickMode = false, Picking = false;
+  bool PickMode = false, Picking = false, PickedInDrag = false;
   bool CameraFitted = false;
   QTimer* Timer = nullptr;
   QElapsedTimer SinceRender;

@@ -7,6 +7,7 @@
 #include "JsonReport.h"
 #include "LatticeBehaviour.h"
 #include "LatticeMapping.h"
+#include "PointCloudIndex.h"
 #include "MeshIO.h"
 #include "MeshRender.h"
 #include "ModelFolder.h"
@@ -196,6 +197,7 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   // up, and the fat, sculpted on the lying skin, follows its lattice, so that the abdominal wall
   // and the fat move together; then the layer settles under standing gravity.
   std::optional<PostureResult> stood;
+  std::unique_ptr<PointCloudIndex> skinIndex;
   std::shared_ptr<const LatticeBehaviour> lattice;
   if (posture == Posture::Standing && origin.posture == Posture::Supine &&
       model.ufuCollision.empty())
@@ -219,10 +221,25 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
     }
     lattice = std::make_shared<const LatticeBehaviour>(
       std::make_shared<const SparseGrid>(stood->lattice));
+    skinIndex = std::make_unique<PointCloudIndex>(model.body.points);
     options.carry = [&](std::vector<Eigen::Vector3d>& points)
     {
-      const LatticeMapping map(lattice, points);
+      // As the skin was carried (the same mapping, so the inner surface is the standing skin);
+      // a fat node too far off the lattice for it moves with the skin vertex nearest to it.
+      const std::vector<Eigen::Vector3d> rest = points;
+      const LatticeMapping map(lattice, rest);
       map.apply(stood->latticeNodes, points);
+      std::vector<std::size_t> nearest;
+      std::vector<double> d2;
+      for (std::size_t i = 0; i < points.size(); ++i)
+      {
+        if (!map.mapped(i))
+        {
+          skinIndex->nearest(rest[i], 1, nearest, d2);
+          const std::size_t v = nearest.front();
+          points[i] = rest[i] + (stood->model.body.points[v] - model.body.points[v]);
+        }
+      }
     };
     warnings.insert(warnings.end(), stood->report.warnings.begin(), stood->report.warnings.end());
   }
@@ -245,6 +262,10 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   {
     throw IOError(job.strokes, e.what());
   }
+  catch (const FatSkinError& e)
+  {
+    throw IOError(job.modelFolder / "body.vtp", e.what());
+  }
   catch (const FatVolumeError& e)
   {
     throw IOError(job.strokes, e.what());
@@ -265,28 +286,15 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   out.fatOuter = r.outer;
   out.fatPoints.clear();
   out.fatTetrahedra.clear();
-  writeModelFolder(dir, out);
-  if (!r.volume.empty())
+  // A folder written before keeps nothing of an older layer: the tetrahedra and the picture go
+  // (they are written again when there are any).
+  std::filesystem::create_directories(dir);
+  for (const auto& stale : { dir / "fat" / "fat.vtu", dir / "fat.png" })
   {
-    VolumeMesh fat;
-    fat.type = VolumeMesh::CellType::Tetrahedron;
-    fat.points = r.points;
-    std::vector<Eigen::Vector3d> displacement(r.points.size());
-    std::vector<double> surface(r.points.size());
-    for (std::size_t i = 0; i < r.points.size(); ++i)
-    {
-      displacement[i] = r.points[i] - r.volume.points[i];
-      surface[i] = r.volume.surface[i];
-    }
-    for (const auto& t : r.volume.tetrahedra)
-    {
-      fat.cells.push_back({ t[0], t[1], t[2], t[3] });
-    }
-    fat.pointVectors.emplace_back("displacement", std::move(displacement));
-    fat.pointScalars.emplace_back("surface", std::move(surface));
-    writeVolumeMesh(dir / "fat" / "fat.vtu", fat);
+    std::error_code ignore;
+    std::filesystem::remove(stale, ignore);
   }
-
+  // The picture first: a failed render leaves no half-written model.
   bool rendered = false;
   if (job.render)
   {
@@ -335,6 +343,28 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
       renderMeshesToPng(items, ro, dir / "fat.png");
       rendered = true;
     }
+  }
+
+  writeModelFolder(dir, out);
+  if (!r.volume.empty())
+  {
+    VolumeMesh fat;
+    fat.type = VolumeMesh::CellType::Tetrahedron;
+    fat.points = r.points;
+    std::vector<Eigen::Vector3d> displacement(r.points.size());
+    std::vector<double> surface(r.points.size());
+    for (std::size_t i = 0; i < r.points.size(); ++i)
+    {
+      displacement[i] = r.points[i] - r.volume.points[i];
+      surface[i] = r.volume.surface[i];
+    }
+    for (const auto& t : r.volume.tetrahedra)
+    {
+      fat.cells.push_back({ t[0], t[1], t[2], t[3] });
+    }
+    fat.pointVectors.emplace_back("displacement", std::move(displacement));
+    fat.pointScalars.emplace_back("surface", std::move(surface));
+    writeVolumeMesh(dir / "fat" / "fat.vtu", fat);
   }
 
   double tMin = std::numeric_limits<double>::infinity(), tMax = 0, tSum = 0;

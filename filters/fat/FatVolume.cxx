@@ -7,8 +7,11 @@
 
 #include <Eigen/Geometry>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <cmath>
@@ -60,6 +63,10 @@ bool writeAll(int fd, const void* data, std::size_t bytes)
   while (bytes > 0)
   {
     const ssize_t n = ::write(fd, p, bytes);
+    if (n < 0 && errno == EINTR)
+    {
+      continue;
+    }
     if (n <= 0)
     {
       return false;
@@ -106,12 +113,12 @@ std::string tetgenLog(int fd)
 TetGenResult tetrahedralizeIsolated(const std::string& switches, tetgenio& in)
 {
   int data[2];
-  if (::pipe(data) != 0)
+  if (::pipe2(data, O_CLOEXEC) != 0)
   {
     throw FatVolumeError("cannot run TetGen: no pipe");
   }
   char logName[] = "/tmp/gravida-tetgen-XXXXXX";
-  const int log = ::mkstemp(logName);
+  const int log = ::mkostemp(logName, O_CLOEXEC);
   if (log < 0)
   {
     ::close(data[0]);
@@ -130,43 +137,65 @@ TetGenResult tetrahedralizeIsolated(const std::string& switches, tetgenio& in)
   }
   if (pid == 0)
   {
-    ::close(data[0]);
-    ::dup2(log, 1);
-    std::setvbuf(stdout, nullptr, _IONBF, 0); // a crash keeps what was printed
-    tetgenio out;
-    int code = 0;
-    std::vector<char> sw(switches.begin(), switches.end());
-    sw.push_back(0);
+    // The child: TetGen, its result down the pipe, and out by _exit whatever happens (it must
+    // never return into the parent's code).
+    bool ok = false;
     try
     {
-      tetrahedralize(sw.data(), &in, &out);
+      ::close(data[0]);
+      ::dup2(log, 1);
+      std::setvbuf(stdout, nullptr, _IONBF, 0); // a crash keeps what was printed
+      tetgenio out;
+      int code = 0;
+      std::vector<char> sw(switches.begin(), switches.end());
+      sw.push_back(0);
+      try
+      {
+        tetrahedralize(sw.data(), &in, &out);
+      }
+      catch (int c)
+      {
+        code = c;
+      }
+      const long header[3] = { code,
+        code ? 0 : out.numberofpoints,
+        code ? 0 : out.numberoftetrahedra };
+      ok = writeAll(data[1], header, sizeof(header));
+      if (ok && code == 0)
+      {
+        ok = writeAll(data[1], out.pointlist, sizeof(REAL) * 3 * std::size_t(out.numberofpoints)) &&
+             writeAll(data[1],
+               out.tetrahedronlist,
+               sizeof(int) * 4 * std::size_t(out.numberoftetrahedra));
+      }
     }
-    catch (int c)
+    catch (...)
     {
-      code = c;
-    }
-    std::fflush(stdout);
-    const long header[3] = { code, code ? 0 : out.numberofpoints, code ? 0 : out.numberoftetrahedra };
-    bool ok = writeAll(data[1], header, sizeof(header));
-    if (ok && code == 0)
-    {
-      ok = writeAll(data[1], out.pointlist, sizeof(REAL) * 3 * std::size_t(out.numberofpoints)) &&
-           writeAll(data[1],
-             out.tetrahedronlist,
-             sizeof(int) * 4 * std::size_t(out.numberoftetrahedra));
+      ok = false;
     }
     ::_exit(ok ? 0 : 3);
   }
   ::close(data[1]);
   std::vector<char> bytes;
   char buffer[1 << 16];
-  for (ssize_t n; (n = ::read(data[0], buffer, sizeof(buffer))) > 0;)
+  for (;;)
   {
+    const ssize_t n = ::read(data[0], buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR)
+    {
+      continue;
+    }
+    if (n <= 0)
+    {
+      break;
+    }
     bytes.insert(bytes.end(), buffer, buffer + n);
   }
   ::close(data[0]);
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR)
+  {
+  }
   const std::string reason = tetgenLog(log);
   ::close(log);
   const std::string why = reason.empty() ? "" : " (TetGen: \"" + reason + "\")";
@@ -415,13 +444,14 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
       }
       const int ia = out.innerNode[std::size_t(a)], ib = out.innerNode[std::size_t(b)];
       const int oa = out.outerNode[std::size_t(a)], ob = out.outerNode[std::size_t(b)];
+      // Facing out of the layer (away from the triangle's third vertex).
       if (oa != ia)
       {
-        facets.push_back({ ia, oa, ob });
+        facets.push_back({ ia, ob, oa });
       }
       if (ob != ib)
       {
-        facets.push_back({ ia, ob, ib });
+        facets.push_back({ ia, ib, ob });
       }
     }
   }
@@ -500,15 +530,15 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     const SelfIntersectionReport i = selfIntersections(sheetInner);
     if (i.checked && i.pairs > i.touching)
     {
-      throw FatVolumeError("the skin under the layer crosses itself (" +
+      throw FatSkinError("the skin under the layer crosses itself (" +
                            std::to_string(i.pairs - i.touching) +
                            " pairs of its triangles, the first near " + where(i) +
                            "): no volume can be meshed on it");
     }
-    if (o.checked && o.pairs > i.pairs)
+    if (o.checked && o.pairs - o.touching > i.pairs - i.touching)
     {
       throw FatVolumeError("the sculpted skin folds over itself: " +
-                           std::to_string(o.pairs - i.pairs) +
+                           std::to_string((o.pairs - o.touching) - (i.pairs - i.touching)) +
                            " pairs of its triangles cross, the first near " + where(o) +
                            " (a stroke too deep for the skin's curvature there, or a skin "
                            "irregular there: smooth it); use a smaller depth or a larger radius");

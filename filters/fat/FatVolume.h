@@ -70,6 +70,14 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A FatVolumeError whose cause is the skin itself (it crosses itself under the layer), not the
+/// sculpting.
+class FatSkinError : public FatVolumeError
+{
+public:
+  using FatVolumeError::FatVolumeError;
+};
+
 /// Volume between two skins of the same triangles (outer minus inner, mm^3), by the divergence
 /// theorem about the inner skin's centroid: the fat added, exact for closed skins and for open
 /// ones whose border does not move.

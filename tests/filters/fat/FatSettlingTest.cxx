@@ -28,6 +28,10 @@ TEST(FatSettling, AUniformSlabCompressesAsTheConfinedColumn)
   }
   const FatVolume layer = buildFatVolume(skin, outer);
   ASSERT_FALSE(layer.empty());
+  // The skin's border crosses the slab: walls close it, facing out (the enclosed volume is the
+  // slab's, 200 x 200 x 10 mm).
+  EXPECT_NEAR(layer.enclosedVolume, 200.0 * 200 * t, 1e-6 * 200 * 200 * t);
+  EXPECT_NEAR(layer.tetrahedraVolume, 200.0 * 200 * t, 1e-6 * 200 * 200 * t);
   FatSettleOptions o;
   o.gravity = { 0, 0, -9810 };
   const FatSettleResult r = settleFatLayer(layer, {}, o);
