@@ -352,12 +352,7 @@ bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first)
     Window->reportError(QString("fat: ") + e.what());
     return false;
   }
-  double nearest = std::numeric_limits<double>::infinity();
-  for (const auto& p : Original.points)
-  {
-    nearest = std::min(nearest, (p - point).squaredNorm());
-  }
-  if (!(std::sqrt(nearest) <= Radius->value()))
+  if (!(Sculpture->distanceToSkin(point) <= Radius->value()))
   {
     showStatus("that point is not on the body");
     return false;
@@ -382,12 +377,7 @@ bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first)
   }
   for (const auto& q : points)
   {
-    double d2 = std::numeric_limits<double>::infinity();
-    for (const auto& o : Original.points)
-    {
-      d2 = std::min(d2, (o - q).squaredNorm());
-    }
-    if (!(std::sqrt(d2) <= s.radius))
+    if (!(Sculpture->distanceToSkin(q) <= s.radius))
     {
       continue; // a chord through the body: gravida fat would refuse it
     }

@@ -414,4 +414,9 @@ double FatSculpture::meanEdgeLength() const
   return D->meanEdge;
 }
 
+double FatSculpture::distanceToSkin(const Eigen::Vector3d& q) const
+{
+  return (D->original.points[D->nearestVertex(q)] - q).norm();
+}
+
 } // namespace gravida

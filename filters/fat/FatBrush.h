@@ -81,6 +81,9 @@ public:
   const std::vector<Eigen::Vector3d>& normals() const;
   /// The mean edge length of the original skin (mm).
   double meanEdgeLength() const;
+  /// Distance from q to the original skin's nearest vertex (mm): how far a stroke point lies off
+  /// the skin.
+  double distanceToSkin(const Eigen::Vector3d& q) const;
 
 private:
   struct Impl;

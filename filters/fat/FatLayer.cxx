@@ -15,29 +15,24 @@ FatLayerResult buildFatLayer(const TriangleMesh& skin,
 {
   options.volume.validate();
   options.settling.validate(); // given, it must be right, settled or not
+  reportProgress(progress, 0.0, "sculpting");
+  FatLayerResult r;
+  FatSculpture sculpture(skin);
   // Every stroke point must lie on (or near) the skin: within the stroke's radius of a vertex.
   for (std::size_t s = 0; s < strokes.size(); ++s)
   {
     for (std::size_t i = 0; i < strokes[s].points.size(); ++i)
     {
-      const Eigen::Vector3d& q = strokes[s].points[i];
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& p : skin.points)
-      {
-        best = std::min(best, (p - q).squaredNorm());
-      }
-      if (!(std::sqrt(best) <= strokes[s].radius))
+      const double off = sculpture.distanceToSkin(strokes[s].points[i]);
+      if (!(off <= strokes[s].radius))
       {
         throw FatStrokeError("strokes[" + std::to_string(s) + "].points[" + std::to_string(i) +
-                             "] lies " + std::to_string(int(std::lround(std::sqrt(best)))) +
+                             "] lies " + std::to_string(int(std::lround(off))) +
                              " mm from the skin, farther than the stroke's radius (" +
                              std::to_string(int(std::lround(strokes[s].radius))) + " mm)");
       }
     }
   }
-  reportProgress(progress, 0.0, "sculpting");
-  FatLayerResult r;
-  FatSculpture sculpture(skin);
   r.markedVertices = sculpture.markNoFat(marks, options.markReach);
   for (const auto& s : strokes)
   {

@@ -1,5 +1,6 @@
 #include "FatVolume.h"
 
+#include "CorotationalTetrahedronFem.h"
 #include "MeshSelfIntersection.h"
 
 #define TETLIBRARY
@@ -238,17 +239,6 @@ std::string where(const SelfIntersectionReport& r)
   return text;
 }
 
-double signedVolumeAbout(const TriangleMesh& m, const Eigen::Vector3d& o)
-{
-  double v = 0;
-  for (const auto& t : m.triangles)
-  {
-    const Eigen::Vector3d a = m.points[std::size_t(t[0])] - o, b = m.points[std::size_t(t[1])] - o,
-                          c = m.points[std::size_t(t[2])] - o;
-    v += a.dot(b.cross(c));
-  }
-  return v / 6;
-}
 } // namespace
 
 void FatVolumeOptions::validate() const
@@ -278,12 +268,9 @@ double volumeBetweenSkins(const TriangleMesh& inner, const TriangleMesh& outer)
     throw std::invalid_argument("fat volume: the inner and outer skins differ in points or "
                                 "triangles (the outer must be the inner's points moved)");
   }
-  Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  for (const auto& p : inner.points)
-  {
-    o += p / double(inner.points.size());
-  }
-  return signedVolumeAbout(outer, o) - signedVolumeAbout(inner, o);
+  // The two skins share their border where it does not move: the difference does not depend on
+  // the origin of the cones.
+  return signedVolume(outer) - signedVolume(inner);
 }
 
 double tetrahedronMinDihedralDegrees(const std::array<Eigen::Vector3d, 4>& p)
@@ -585,9 +572,8 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
       }
     }
     const auto& p = out.points;
-    if ((p[std::size_t(t[1])] - p[std::size_t(t[0])])
-          .dot((p[std::size_t(t[2])] - p[std::size_t(t[0])])
-                 .cross(p[std::size_t(t[3])] - p[std::size_t(t[0])])) < 0)
+    if (tetrahedronVolume(p[std::size_t(t[0])], p[std::size_t(t[1])], p[std::size_t(t[2])],
+          p[std::size_t(t[3])]) < 0)
     {
       std::swap(t[1], t[2]);
     }
@@ -609,7 +595,7 @@ std::size_t measureFatVolume(FatVolume& v)
     {
       p[std::size_t(k)] = v.points[std::size_t(t[std::size_t(k)])];
     }
-    const double volume = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0])) / 6;
+    const double volume = tetrahedronVolume(p[0], p[1], p[2], p[3]);
     inverted += volume <= 0;
     v.tetrahedraVolume += volume;
     v.minDihedralDegrees = std::min(v.minDihedralDegrees, tetrahedronMinDihedralDegrees(p));

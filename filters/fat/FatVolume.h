@@ -79,8 +79,8 @@ public:
 };
 
 /// Volume between two skins of the same triangles (outer minus inner, mm^3), by the divergence
-/// theorem about the inner skin's centroid: the fat added, exact for closed skins and for open
-/// ones whose border does not move.
+/// theorem (signedVolume): the fat added, exact for closed skins and for open ones whose border
+/// does not move.
 double volumeBetweenSkins(const TriangleMesh& inner, const TriangleMesh& outer);
 
 /// Tetrahedralises the layer between `inner` and `outer` (same point count and order, same
