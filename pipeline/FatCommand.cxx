@@ -35,93 +35,64 @@ namespace
 {
 namespace fs = std::filesystem;
 
-std::optional<nlohmann::json> readJsonIfThere(const fs::path& file)
-{
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec))
-  {
-    return std::nullopt;
-  }
-  std::ifstream in(file);
-  nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object())
-  {
-    return std::nullopt;
-  }
-  return doc;
-}
-
-// Where a model came from: its posture (standing after gravida simulate) and the folder of the
-// body at rest (the simulated model's input), whose skin has the same points in the same order.
+// What the model folder says of itself: its posture (standing after gravida simulate) and its
+// body's source (the built-in body and its stature), from the stage that made it.
 struct Provenance
 {
   Posture posture = Posture::Supine;
-  fs::path modelFolder, restFolder;
   std::optional<double> builtInStature; ///< mm, when the body is the built-in one
+  nlohmann::json body;                  ///< the "body" block, passed on
 };
 
 Provenance provenance(const fs::path& folder)
 {
   Provenance p;
-  p.modelFolder = p.restFolder = folder;
-  if (const auto sim = readJsonIfThere(folder / "simulate.json"))
+  for (const char* name : { "fat.json", "simulate.json" })
   {
-    if (sim->value("posture", std::string()) == "standing")
+    const nlohmann::json doc = readJsonReport(folder / name);
+    if (doc.is_object())
     {
-      p.posture = Posture::Standing;
-    }
-    const fs::path input = sim->value("model", std::string());
-    std::error_code ec;
-    if (!input.empty() && fs::is_directory(input, ec))
-    {
-      p.restFolder = input;
+      p.posture = doc.value("posture", std::string()) == "standing" ? Posture::Standing
+                                                                      : Posture::Supine;
+      break;
     }
   }
-  if (const auto embed = readJsonIfThere(p.restFolder / "embed.json"))
+  p.body = modelBodySource(folder);
+  if (p.body.is_object() && p.body.value("source", std::string()) == "built-in woman body" &&
+      p.body.contains("stature_mm") && p.body["stature_mm"].is_number())
   {
-    const auto body = embed->find("body");
-    if (body != embed->end() && body->is_object() &&
-        body->value("source", std::string()) == "built-in woman body" &&
-        body->contains("stature_mm") && (*body)["stature_mm"].is_number())
-    {
-      p.builtInStature = (*body)["stature_mm"].get<double>();
-    }
+    p.builtInStature = p.body["stature_mm"].get<double>();
   }
   return p;
 }
 
-// The built-in body's default lines, carried from the body at rest to the model's skin vertex by
-// vertex (the skin keeps its points' order through simulate).
-NoFatMarks defaultMarksOn(const WomanModel& model, const Provenance& p)
+// The built-in body's default lines on the model's skin. A standing skin has moved: the lines,
+// drawn on the body at rest (the built-in body meshed as embed meshes it, the same points in the
+// same order), are carried vertex by vertex.
+NoFatMarks defaultMarksOn(const WomanModel& model,
+  const Provenance& p,
+  std::vector<std::string>& warnings)
 {
   const WomanBody woman(BodyParameters::forStature(*p.builtInStature));
   NoFatMarks marks = defaultNoFatMarks(woman);
-  std::error_code ec;
-  if (fs::equivalent(p.restFolder, p.modelFolder, ec))
+  if (p.posture == Posture::Supine)
   {
-    return marks; // the model is its own body at rest
+    return marks;
   }
-  const TriangleMesh rest = readMesh(p.restFolder / "body.vtp");
+  const TriangleMesh rest = woman.mesh().mesh;
   if (rest.points.size() != model.body.points.size())
   {
-    throw IOError(p.restFolder / "body.vtp",
-      "has " + std::to_string(rest.points.size()) + " points, the model's body " +
-        std::to_string(model.body.points.size()) + ": not the same skin");
+    warnings.push_back("the default no-fat lines are placed on the skin as it is (its points are "
+                       "not the built-in body's at rest)");
+    return marks;
   }
+  const PointCloudIndex index(rest.points);
+  std::vector<std::size_t> nearest;
+  std::vector<double> d2;
   auto carry = [&](Eigen::Vector3d& q)
   {
-    std::size_t best = 0;
-    double d = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < rest.points.size(); ++i)
-    {
-      const double e = (rest.points[i] - q).squaredNorm();
-      if (e < d)
-      {
-        d = e;
-        best = i;
-      }
-    }
-    q = model.body.points[best];
+    index.nearest(q, 1, nearest, d2);
+    q = model.body.points[nearest.front()];
   };
   for (auto& q : marks.points)
   {
@@ -179,11 +150,12 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
     if (!origin.builtInStature)
     {
       throw IOError(job.modelFolder,
-        "the default no-fat lines are the built-in body's, and this model's body is not (no "
-        "embed.json naming it): give --no-fat FILE or --no-fat none");
+        "the default no-fat lines are the built-in body's, and this model's body is not (its "
+        "embed.json, simulate.json or fat.json names no built-in body): give --no-fat FILE or "
+        "--no-fat none");
     }
     reportProgress(progress, 0.02, "the default no-fat lines");
-    marks = defaultMarksOn(model, origin);
+    marks = defaultMarksOn(model, origin, warnings);
   }
   else if (marksSource != "none")
   {
@@ -393,6 +365,7 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
     { "marked_vertices", r.markedVertices } };
   doc["posture"] = toString(posture);
   doc["model_posture"] = toString(origin.posture);
+  doc["body"] = origin.body; // passed on for the later stages
   if (stood)
   {
     const PostureReport& pr = stood->report;

@@ -188,6 +188,7 @@ void runSimulateJob(const SimulateJob& job, std::ostream& log, const ProgressCal
   doc["generator"] = "gravida simulate";
   doc["model"] = job.modelFolder.string();
   doc["posture"] = toString(options.posture);
+  doc["body"] = modelBodySource(job.modelFolder); // passed on for the later stages
   doc["angle_deg"] = options.posture == Posture::Standing && !job.bvh ? options.angleDegrees : 0.0;
   doc["bvh"] = job.bvh ? job.bvh->string() : "";
   doc["ufu_rotation_deg"] = rep.ufuRotationDegrees;

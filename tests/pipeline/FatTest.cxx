@@ -1,5 +1,5 @@
-// `gravida fat` end to end on the 12-week model (supine, from embed) and on that model stood up
-// (from simulate): the layout (body.vtp the outer skin with fat_thickness_mm, fat/inner.vtp the
+// `gravida fat` (pipeline/FatCommand.cxx) end to end on the 12-week model (supine, from embed)
+// and on that model stood up (from simulate): the layout (body.vtp the outer skin with fat_thickness_mm, fat/inner.vtp the
 // input body point for point, fat/outer.vtp the same points in the same order, fat/fat.vtu), the
 // volume between the skins against a prism sum over the triangles (independent of the
 // tetrahedra) and the tetrahedra within 1 % of it, the default linea alba holding the midline
