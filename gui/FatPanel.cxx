@@ -13,12 +13,14 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFormLayout>
-#include <QHBoxLayout>
+#include <QGridLayout>
 #include <QLabel>
 #include <QPushButton>
 #include <QTextBrowser>
 #include <QTimer>
+#include <QUndoCommand>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -28,6 +30,54 @@
 
 namespace gravida
 {
+
+namespace
+{
+/// One edit of the fat tool: its edits before and after. The first redo (at the push) does
+/// nothing: the edit was made under the mouse.
+class FatEditCommand : public QUndoCommand
+{
+public:
+  FatEditCommand(FatPanel* panel, std::string group, FatPanel::Edits before, FatPanel::Edits after,
+    const QString& text)
+    : QUndoCommand("fat: " + text)
+    , Panel(panel)
+    , Group(std::move(group))
+    , BeforeEdits(std::move(before))
+    , AfterEdits(std::move(after))
+  {
+  }
+  void undo() override { Panel->restore(Group, BeforeEdits); }
+  void redo() override
+  {
+    if (Made)
+    {
+      Panel->restore(Group, AfterEdits);
+    }
+    Made = true;
+  }
+
+private:
+  FatPanel* Panel;
+  std::string Group;
+  FatPanel::Edits BeforeEdits, AfterEdits;
+  bool Made = false;
+};
+
+Eigen::Vector3d toolColour(FatPanel::Tool tool)
+{
+  switch (tool)
+  {
+    case FatPanel::Tool::AddFat:
+      return { 1.0, 0.85, 0.2 };
+    case FatPanel::Tool::RemoveFat:
+      return { 0.3, 0.7, 1.0 };
+    case FatPanel::Tool::PaintNoFat:
+      return { 1.0, 0.25, 0.25 };
+  }
+  return Eigen::Vector3d::Ones();
+}
+} // namespace
 
 FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
   : QWidget(window)
@@ -49,36 +99,55 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
   Radius->setValue(30);
   Radius->setSuffix(" mm");
   Depth = new QDoubleSpinBox(this);
-  Depth->setRange(-20, 20);
+  Depth->setRange(0, 20);
   Depth->setDecimals(2);
   Depth->setSingleStep(0.25);
   Depth->setValue(1.0);
   Depth->setSuffix(" mm");
-  Brush = new QCheckBox("brush on the body (left drag in 3-D)", this);
+  ToolChoice = new QComboBox(this);
+  ToolChoice->setObjectName("fatTool");
+  ToolChoice->addItem("add fat (Shift: remove)", int(Tool::AddFat));
+  ToolChoice->addItem("remove fat (Shift: add)", int(Tool::RemoveFat));
+  ToolChoice->addItem("paint no-fat lines", int(Tool::PaintNoFat));
+  Brush = new QCheckBox("brush on the body", this);
+  Brush->setToolTip("a left drag on the body in the 3-D view sculpts; Shift swaps adding and "
+                    "removing; the middle and right buttons still pan and zoom");
   Brush->setObjectName("fatBrush");
   PostureChoice = new QComboBox(this);
   PostureChoice->addItem("standing", int(Posture::Standing));
   PostureChoice->addItem("supine", int(Posture::Supine));
   Settle = new QCheckBox("settle under gravity", this);
   Settle->setChecked(true);
+  for (auto* c : { Body, NoFat, ToolChoice, PostureChoice })
+  {
+    c->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    c->setMinimumContentsLength(12);
+  }
   form->addRow("Body", Body);
   form->addRow("No-fat marks", NoFat);
+  form->addRow("Tool", ToolChoice);
   form->addRow("Radius", Radius);
   form->addRow("Depth per point", Depth);
   form->addRow("", Brush);
   form->addRow("Gravity", PostureChoice);
   form->addRow("", Settle);
   layout->addLayout(form);
-  auto* strokeButtons = new QHBoxLayout;
-  UndoButton = new QPushButton("Undo stroke", this);
+  // Two buttons a row: the tool dock is narrow.
+  auto* buttons = new QGridLayout;
+  UndoButton = new QPushButton("Undo", this);
+  RedoButton = new QPushButton("Redo", this);
   ClearButton = new QPushButton("Clear", this);
   LoadStrokesButton = new QPushButton("Load strokes...", this);
   SaveStrokesButton = new QPushButton("Save strokes...", this);
-  for (auto* b : { UndoButton, ClearButton, LoadStrokesButton, SaveStrokesButton })
+  SaveMarksButton = new QPushButton("Save marks...", this);
+  int cell = 0;
+  for (auto* b : { UndoButton, RedoButton, ClearButton, LoadStrokesButton, SaveStrokesButton,
+         SaveMarksButton })
   {
-    strokeButtons->addWidget(b);
+    buttons->addWidget(b, cell / 2, cell % 2);
+    ++cell;
   }
-  layout->addLayout(strokeButtons);
+  layout->addLayout(buttons);
   BuildButton = new QPushButton("Build layer (TetGen, FEM)", this);
   BuildButton->setObjectName("fatBuild");
   layout->addWidget(BuildButton);
@@ -98,14 +167,29 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
   connect(View,
     &VolumeView::picked,
     this,
-    [this](int id, const Eigen::Vector3d& p, bool first)
+    [this](int id, const Eigen::Vector3d& p, bool first, Qt::KeyboardModifiers modifiers)
     {
-      if (id == BodyId || BodyId < 0)
+      if (id == bodyObjectId())
       {
-        brushAt(p, first);
+        brushAt(p, first, modifiers);
       }
     });
-  connect(UndoButton, &QPushButton::clicked, this, [this] { undoStroke(); });
+  connect(View, &VolumeView::pickReleased, this, [this] { finishStroke(); });
+  connect(View,
+    &VolumeView::hovered,
+    this,
+    [this](int id, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+      Qt::KeyboardModifiers modifiers)
+    {
+      const bool on = Brush->isChecked() && id >= 0 && id == bodyObjectId();
+      View->setBrushRing(on, p, n, Radius->value(), toolColour(toolFor(modifiers)));
+    });
+  connect(ToolChoice,
+    QOverload<int>::of(&QComboBox::activated),
+    this,
+    [this](int) { setTool(Tool(ToolChoice->currentData().toInt())); });
+  connect(UndoButton, &QPushButton::clicked, scene->undoStack(), &QUndoStack::undo);
+  connect(RedoButton, &QPushButton::clicked, scene->undoStack(), &QUndoStack::redo);
   connect(ClearButton, &QPushButton::clicked, this, [this] { clearStrokes(); });
   connect(Body,
     &QComboBox::currentTextChanged,
@@ -156,6 +240,27 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
         Window->reportError(e.what());
       }
     });
+  connect(SaveMarksButton,
+    &QPushButton::clicked,
+    this,
+    [this]
+    {
+      const QString file =
+        QFileDialog::getSaveFileName(this, "Save the no-fat marks", "marks.json", "JSON (*.json)");
+      if (file.isEmpty())
+      {
+        return;
+      }
+      try
+      {
+        startSculpture();
+        writeNoFatMarks(file.toStdString(), marks());
+      }
+      catch (const std::exception& e)
+      {
+        Window->reportError(e.what());
+      }
+    });
   connect(LoadStrokesButton,
     &QPushButton::clicked,
     this,
@@ -171,6 +276,7 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
       {
         const auto loaded = readFatStrokes(file.toStdString());
         startSculpture();
+        beginEdit();
         for (const auto& s : loaded)
         {
           Sculpture->apply(s);
@@ -178,6 +284,7 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
         }
         Dirty = true;
         pushGeometry();
+        finishEdit("strokes loaded");
       }
       catch (const std::exception& e)
       {
@@ -240,7 +347,22 @@ void FatPanel::leaveBody()
   }
   Sculpture.reset();
   Strokes.clear();
+  Painted.clear();
+  Before.reset();
   OriginalId = -1;
+}
+
+int FatPanel::bodyObjectId() const
+{
+  const std::string group = Body->currentText().toStdString();
+  for (const auto& o : TheScene->objects())
+  {
+    if (o->kind == ObjectKind::Mesh && o->role == MeshRole::Body && o->group == group && o->mesh)
+    {
+      return o->id;
+    }
+  }
+  return -1;
 }
 
 void FatPanel::selectBody(const QString& group)
@@ -251,7 +373,29 @@ void FatPanel::selectBody(const QString& group)
 void FatPanel::setBrush(double radiusMm, double depthMm)
 {
   Radius->setValue(radiusMm);
-  Depth->setValue(depthMm);
+  Depth->setValue(std::abs(depthMm));
+}
+
+void FatPanel::setTool(Tool tool)
+{
+  ToolChoice->setCurrentIndex(ToolChoice->findData(int(tool)));
+}
+
+FatPanel::Tool FatPanel::toolFor(Qt::KeyboardModifiers modifiers) const
+{
+  const auto tool = Tool(ToolChoice->currentData().toInt());
+  if (modifiers & Qt::ShiftModifier)
+  {
+    if (tool == Tool::AddFat)
+    {
+      return Tool::RemoveFat;
+    }
+    if (tool == Tool::RemoveFat)
+    {
+      return Tool::AddFat;
+    }
+  }
+  return tool;
 }
 
 void FatPanel::setBrushing(bool on)
@@ -266,43 +410,76 @@ void FatPanel::setBrushing(bool on)
 
 void FatPanel::setNoFat(const QString& source)
 {
+  NoFatMarks base;
   try
   {
-    if (source == "none")
+    if (source == "default")
     {
-      Marks = {};
-      NoFat->setCurrentIndex(1);
+      base = defaultNoFatMarks(WomanBody());
     }
-    else if (source == "default")
+    else if (source != "none")
     {
-      Marks = defaultNoFatMarks(WomanBody());
-      NoFat->setCurrentIndex(0);
-    }
-    else
-    {
-      Marks = readNoFatMarks(source.toStdString());
-      NoFat->setCurrentIndex(2);
+      base = readNoFatMarks(source.toStdString());
     }
   }
   catch (const std::exception& e)
   {
     Window->reportError(e.what());
+    NoFat->setCurrentIndex(NoFat->findData(Source == "default" || Source == "none" ? Source : "file"));
     return;
   }
-  // The marks change the sculpture: replay the strokes on them.
-  const auto strokes = Strokes;
-  Sculpture.reset();
-  Strokes.clear();
-  if (!strokes.empty())
+  Edits after = edits();
+  after.source = source;
+  after.base = std::move(base);
+  if (bodyObjectId() < 0)
+  {
+    // Nothing to sculpt yet: the marks are set for the body to come.
+    restore(Body->currentText().toStdString(), after);
+    return;
+  }
+  try
   {
     startSculpture();
-    for (const auto& s : strokes)
-    {
-      Sculpture->apply(s);
-      Strokes.push_back(s);
-    }
-    Dirty = true;
-    pushGeometry();
+  }
+  catch (const std::exception& e)
+  {
+    Window->reportError(QString("fat: ") + e.what());
+    return;
+  }
+  beginEdit();
+  restore(Group, after);
+  finishEdit("no-fat marks: " +
+    (source == "default" || source == "none" ? source : QFileInfo(source).fileName()));
+}
+
+NoFatMarks FatPanel::marks() const
+{
+  NoFatMarks m = BaseMarks;
+  m.lines.insert(m.lines.end(), Painted.begin(), Painted.end());
+  return m;
+}
+
+FatPanel::Edits FatPanel::edits() const
+{
+  return { Source, BaseMarks, Painted, Strokes };
+}
+
+void FatPanel::restore(const std::string& group, const Edits& e)
+{
+  if (!group.empty() && Body->currentText().toStdString() != group &&
+      Body->findText(QString::fromStdString(group)) >= 0)
+  {
+    selectBody(QString::fromStdString(group));
+  }
+  Source = e.source;
+  BaseMarks = e.base;
+  BaseReady = true;
+  Painted = e.painted;
+  Strokes = e.strokes;
+  NoFat->setCurrentIndex(NoFat->findData(Source == "default" || Source == "none" ? Source : "file"));
+  if (bodyObjectId() >= 0)
+  {
+    rebuild();
   }
 }
 
@@ -329,19 +506,70 @@ void FatPanel::startSculpture()
   {
     throw std::invalid_argument("open a body (a model folder or the built-in body) first");
   }
+  if (!BaseReady)
+  {
+    BaseMarks = Source == "default" ? defaultNoFatMarks(WomanBody()) : NoFatMarks{};
+    BaseReady = true;
+  }
   if (!Sculpture)
   {
-    if (NoFat->currentData().toString() == "default" && Marks.points.empty() &&
-        Marks.lines.empty())
-    {
-      Marks = defaultNoFatMarks(WomanBody());
-    }
     Sculpture = std::make_unique<FatSculpture>(Original);
-    Sculpture->markNoFat(Marks);
+    Sculpture->markNoFat(marks());
   }
 }
 
-bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first)
+void FatPanel::rebuild()
+{
+  // The marks first, then every stroke in order: what `gravida fat` does with the saved files.
+  Sculpture.reset();
+  startSculpture();
+  for (const auto& s : Strokes)
+  {
+    Sculpture->apply(s);
+  }
+  Dirty = true;
+  pushGeometry();
+}
+
+void FatPanel::beginEdit()
+{
+  if (!Before)
+  {
+    Before = edits();
+  }
+}
+
+void FatPanel::finishEdit(const QString& text)
+{
+  if (!Before)
+  {
+    return;
+  }
+  Edits before = std::move(*Before);
+  Before.reset();
+  TheScene->undoStack()->push(new FatEditCommand(this, Group, std::move(before), edits(), text));
+}
+
+void FatPanel::finishStroke()
+{
+  if (!Before)
+  {
+    return;
+  }
+  if (StrokeTool == Tool::PaintNoFat)
+  {
+    // Painted live on the sculpture as it was; now as a replay gives it (marks, then strokes).
+    rebuild();
+    finishEdit("no-fat line");
+  }
+  else
+  {
+    pushGeometry();
+    finishEdit(StrokeTool == Tool::AddFat ? "stroke" : "removing stroke");
+  }
+}
+
+bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first, Qt::KeyboardModifiers modifiers)
 {
   try
   {
@@ -357,9 +585,43 @@ bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first)
     showStatus("that point is not on the body");
     return false;
   }
+  if (first)
+  {
+    finishStroke(); // a drag whose release was not seen
+    StrokeTool = toolFor(modifiers);
+  }
+  beginEdit();
+  if (StrokeTool == Tool::PaintNoFat)
+  {
+    if (first || Painted.empty())
+    {
+      Painted.emplace_back();
+    }
+    auto& line = Painted.back();
+    if (line.empty() || (line.back() - point).norm() > 0)
+    {
+      // Marked at once (one row of vertices along the segment), for the eye.
+      if (line.empty())
+      {
+        Sculpture->markNoFat({ point }, {});
+      }
+      else
+      {
+        Sculpture->markNoFat({}, { { line.back(), point } });
+      }
+      line.push_back(point);
+    }
+    Dirty = true;
+    if (!Redraw->isActive())
+    {
+      Redraw->start();
+    }
+    return true;
+  }
   if (first || Strokes.empty())
   {
-    Strokes.push_back({ {}, Radius->value(), Depth->value() });
+    const double depth = std::abs(Depth->value());
+    Strokes.push_back({ {}, Radius->value(), StrokeTool == Tool::RemoveFat ? -depth : depth });
   }
   FatStroke& s = Strokes.back();
   // A drag gives a point per mouse event, however far the mouse went: the stroke is filled in
@@ -392,34 +654,27 @@ bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first)
   return true;
 }
 
-void FatPanel::undoStroke()
+void FatPanel::clearStrokes()
 {
-  if (Strokes.empty())
+  if (Strokes.empty() && Painted.empty())
   {
     return;
   }
-  Strokes.pop_back();
-  const auto strokes = Strokes;
-  Sculpture.reset();
-  startSculpture();
-  for (const auto& s : strokes)
+  finishStroke();
+  try
   {
-    Sculpture->apply(s);
-  }
-  Dirty = true;
-  pushGeometry();
-}
-
-void FatPanel::clearStrokes()
-{
-  Strokes.clear();
-  if (Sculpture)
-  {
-    Sculpture.reset();
     startSculpture();
-    Dirty = true;
-    pushGeometry();
   }
+  catch (const std::exception& e)
+  {
+    Window->reportError(QString("fat: ") + e.what());
+    return;
+  }
+  beginEdit();
+  Strokes.clear();
+  Painted.clear();
+  rebuild();
+  finishEdit("cleared");
 }
 
 const TriangleMesh* FatPanel::sculpted() const
@@ -442,9 +697,10 @@ void FatPanel::pushGeometry()
   {
     points += s.points.size();
   }
-  showStatus(QString("%1 strokes, %2 applications; fat up to %3 mm")
+  showStatus(QString("%1 strokes, %2 applications, %3 painted no-fat lines; fat up to %4 mm")
                .arg(Strokes.size())
                .arg(points)
+               .arg(Painted.size())
                .arg(t.empty() ? 0.0 : *std::max_element(t.begin(), t.end()), 0, 'f', 1));
 }
 
@@ -471,7 +727,8 @@ bool FatPanel::buildLayer(bool settle)
   }
   auto skin = std::make_shared<const TriangleMesh>(Original);
   auto strokes = std::make_shared<const std::vector<FatStroke>>(Strokes);
-  auto marks = std::make_shared<const NoFatMarks>(Marks);
+  finishStroke();
+  auto marks = std::make_shared<const NoFatMarks>(this->marks());
   FatLayerOptions options;
   options.settle = settle;
   options.settling.gravity = gravityInPosture(Posture(PostureChoice->currentData().toInt()));

@@ -23,6 +23,7 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkRegularPolygonSource.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
@@ -400,7 +401,62 @@ QPoint VolumeView::widgetPosition(const Eigen::Vector3d& lps)
   return QPoint(int(std::lround(d[0] / ratio)), int(std::lround((size[1] - 1 - d[1]) / ratio)));
 }
 
-int VolumeView::pickAt(const QPoint& position, Eigen::Vector3d& point)
+void VolumeView::setPickMode(bool on)
+{
+  PickMode = on;
+  if (!on)
+  {
+    setBrushRing(false);
+  }
+}
+
+void VolumeView::setBrushRing(bool show,
+  const Eigen::Vector3d& centre,
+  const Eigen::Vector3d& normal,
+  double radius,
+  const Eigen::Vector3d& colour)
+{
+  if (!Ring)
+  {
+    if (!show)
+    {
+      return;
+    }
+    Ring = vtkSmartPointer<vtkActor>::New();
+    vtkNew<vtkPolyDataMapper> mapper;
+    Ring->SetMapper(mapper);
+    Ring->PickableOff();
+    Ring->GetProperty()->SetLineWidth(2.5);
+    Ring->GetProperty()->SetLighting(false);
+    Renderer->AddActor(Ring);
+  }
+  Ring->SetVisibility(show);
+  if (show)
+  {
+    // A circle in the tangent plane, lifted off the surface by a millimetre so that it is not
+    // hidden by the surface it lies on.
+    vtkNew<vtkRegularPolygonSource> circle;
+    circle->SetNumberOfSides(72);
+    circle->GeneratePolygonOff();
+    circle->SetRadius(radius);
+    const Eigen::Vector3d n = normal.norm() > 0 ? normal.normalized() : Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d c = centre + n;
+    circle->SetCenter(c.x(), c.y(), c.z());
+    circle->SetNormal(n.x(), n.y(), n.z());
+    circle->Update();
+    vtkSmartPointer<vtkPolyData> ring = circle->GetOutput();
+    static_cast<vtkPolyDataMapper*>(Ring->GetMapper())->SetInputData(ring);
+    Ring->GetProperty()->SetColor(colour.x(), colour.y(), colour.z());
+  }
+  renderNow();
+}
+
+bool VolumeView::brushRingShown() const
+{
+  return Ring && Ring->GetVisibility();
+}
+
+int VolumeView::pickAt(const QPoint& position, Eigen::Vector3d& point, Eigen::Vector3d* normal)
 {
   renderNow();
   const double ratio = devicePixelRatioF();
@@ -426,6 +482,15 @@ int VolumeView::pickAt(const QPoint& position, Eigen::Vector3d& point)
     {
       const double* p = picker->GetPickPosition();
       point = Eigen::Vector3d(p[0], p[1], p[2]);
+      if (normal)
+      {
+        const double* n = picker->GetPickNormal();
+        *normal = Eigen::Vector3d(n[0], n[1], n[2]);
+        if (normal->norm() > 0)
+        {
+          normal->normalize();
+        }
+      }
       return id;
     }
   }
@@ -464,7 +529,7 @@ bool VolumeView::eventFilter(QObject* watched, QEvent* e)
       if (id >= 0)
       {
         // The first point that lands on a mesh starts the stroke, wherever the press was.
-        emit picked(id, p, !PickedInDrag);
+        emit picked(id, p, !PickedInDrag, mouse->modifiers());
         PickedInDrag = true;
       }
       return true;
@@ -473,6 +538,39 @@ bool VolumeView::eventFilter(QObject* watched, QEvent* e)
     {
       Picking = false; // released outside the view
       emit pickReleased();
+    }
+    if (PickMode && mouse && e->type() == QEvent::MouseMove && mouse->buttons() == Qt::NoButton)
+    {
+      // The brush's circle follows the mouse: one pick per 25 ms at the latest position.
+      HoverAt = mouse->pos();
+      HoverModifiers = mouse->modifiers();
+      if (!HoverTimer)
+      {
+        HoverTimer = new QTimer(this);
+        HoverTimer->setSingleShot(true);
+        HoverTimer->setInterval(25);
+        connect(HoverTimer,
+          &QTimer::timeout,
+          this,
+          [this]
+          {
+            if (!PickMode || Picking)
+            {
+              return;
+            }
+            Eigen::Vector3d p, n;
+            const int id = pickAt(HoverAt, p, &n);
+            emit hovered(id, p, n, HoverModifiers);
+          });
+      }
+      if (!HoverTimer->isActive())
+      {
+        HoverTimer->start();
+      }
+    }
+    if (PickMode && e->type() == QEvent::Leave)
+    {
+      emit hovered(-1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Qt::NoModifier);
     }
   }
   return ViewWidget::eventFilter(watched, e);

@@ -55,19 +55,34 @@ public:
   double distanceRange = 5.0;
 
   /// Brush mode (the fat tool): a left press and drag on a mesh emits picked() under the mouse
-  /// instead of turning the camera; the other buttons still pan and zoom.
-  void setPickMode(bool on) { PickMode = on; }
+  /// instead of turning the camera, and the mouse moving over a mesh without a button emits
+  /// hovered() (at most every 25 ms); the other buttons still pan and zoom.
+  void setPickMode(bool on);
   bool pickMode() const { return PickMode; }
   /// The visible mesh surface under a point of the view (widget pixels, origin top left): its
-  /// object and the LPS point, or -1 when the ray meets no mesh.
-  int pickAt(const QPoint& position, Eigen::Vector3d& point);
+  /// object, the LPS point and (when asked) the surface's unit normal there, or -1 when the ray
+  /// meets no mesh.
+  int pickAt(const QPoint& position, Eigen::Vector3d& point, Eigen::Vector3d* normal = nullptr);
+  /// The brush's circle: radius `radius` (mm) about `centre` in the plane normal to `normal`,
+  /// drawn over the surface in `colour` (RGB 0-1); hidden with `show` false.
+  void setBrushRing(bool show,
+    const Eigen::Vector3d& centre = Eigen::Vector3d::Zero(),
+    const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(),
+    double radius = 1,
+    const Eigen::Vector3d& colour = Eigen::Vector3d::Ones());
+  bool brushRingShown() const;
   /// Where an LPS point appears in the view (widget pixels, origin top left).
   QPoint widgetPosition(const Eigen::Vector3d& lps);
 
 signals:
   void activated(VolumeView* view);
   /// In brush mode: a point on a mesh under the mouse (`first` at the press, then while dragging).
-  void picked(int objectId, const Eigen::Vector3d& point, bool first);
+  void picked(int objectId, const Eigen::Vector3d& point, bool first,
+    Qt::KeyboardModifiers modifiers);
+  /// In brush mode, no button down: the mesh under the mouse (objectId -1: none, or the mouse
+  /// left the view), with the surface's normal and the keyboard's modifiers.
+  void hovered(int objectId, const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+    Qt::KeyboardModifiers modifiers);
   /// In brush mode: the button was released.
   void pickReleased();
 
@@ -90,6 +105,10 @@ private:
   vtkSmartPointer<vtkLookupTable> DistanceColours;
   bool ShowPlanes = true, ShowPictures = false;
   bool PickMode = false, Picking = false, PickedInDrag = false;
+  vtkSmartPointer<vtkActor> Ring;
+  QTimer* HoverTimer = nullptr;
+  QPoint HoverAt;
+  Qt::KeyboardModifiers HoverModifiers;
   bool CameraFitted = false;
   QTimer* Timer = nullptr;
   QElapsedTimer SinceRender;

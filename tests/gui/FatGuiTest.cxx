@@ -1,14 +1,18 @@
 // The fat tool driven as a user drives it: a model folder (an ellipsoidal trunk, PhysicsSupport.h)
 // opened, a point picked on the body in the 3-D view (on the ellipsoid: its implicit equation),
 // strokes brushed there (the body in the scene is the sculpted skin, moved outward by the depth
-// at the centre), a stroke undone (the same bits as a replay of the others), and the layer built
-// in the background (its tetrahedra hold the volume between the skins within 1 %, and it is shown).
+// at the centre), a stroke undone and redone through the scene's undo stack (the same bits as a
+// replay of the strokes), fat removed with Shift, a no-fat line painted (its vertices stay on the
+// skin; strokes and marks saved and replayed as `gravida fat` does give the same bits), the brush's
+// circle under the mouse, and the layer built in the background (its tetrahedra hold the volume
+// between the skins within 1 %, and it is shown).
 #include "AnalyticMeshes.h"
 #include "PhysicsSupport.h"
 #include "TrunkModel.h"
 #include "TestSupport.h"
 
 #include "DataLoader.h"
+#include "FatStrokesIO.h"
 #include "FatPanel.h"
 #include "MainWindow.h"
 #include "ModelFolder.h"
@@ -16,6 +20,7 @@
 #include "VolumeView.h"
 
 #include <QSignalSpy>
+#include <QUndoStack>
 #include <QTextBrowser>
 #include <QTest>
 
@@ -70,11 +75,25 @@ TEST(FatTool, PicksBrushesUndoesAndBuildsTheLayer)
   EXPECT_NEAR(q.norm(), 1.0, 0.01) << p.transpose();
   EXPECT_LT(p.y(), -90.0); // the front
 
-  // Two strokes; the body in the scene follows the sculpture.
+  // The brush's circle follows the mouse over the body, and leaves with it.
+  Eigen::Vector3d n;
+  ASSERT_EQ(view->pickAt(front, p, &n), id);
+  EXPECT_LT(n.y(), -0.9) << n.transpose(); // the front faces anterior (-y)
+  emit view->hovered(id, p, n, Qt::NoModifier);
+  EXPECT_TRUE(view->brushRingShown());
+  emit view->hovered(-1, p, n, Qt::NoModifier);
+  EXPECT_FALSE(view->brushRingShown());
+
+  // Two strokes; the body in the scene follows the sculpture; each is one undo command.
+  QUndoStack* undo = window.scene()->undoStack();
+  const int commands = undo->count();
   ASSERT_TRUE(panel->brushAt(p, true));
   ASSERT_TRUE(panel->brushAt(p + Eigen::Vector3d(0, 0, 10), false));
+  panel->finishStroke();
   ASSERT_TRUE(panel->brushAt(p + Eigen::Vector3d(20, 0, -30), true));
+  panel->finishStroke();
   ASSERT_EQ(panel->strokes().size(), 2u);
+  EXPECT_EQ(undo->count(), commands + 2);
   // The drag's 10 mm filled in a point every quarter radius (10 mm): one point.
   EXPECT_EQ(panel->strokes().front().points.size(), 2u);
   QTest::qWait(200);
@@ -96,16 +115,60 @@ TEST(FatTool, PicksBrushesUndoesAndBuildsTheLayer)
   EXPECT_GT(lift, 3.0); // the depth at the centre, and the second point's share
   EXPECT_LT(lift, 9.0);
 
-  // Undo: the same bits as the first stroke replayed alone.
-  panel->undoStroke();
+  const auto sameBits = [](const TriangleMesh& a, const TriangleMesh& b)
+  {
+    return a.points.size() == b.points.size() &&
+      std::memcmp(a.points.data(), b.points.data(), sizeof(Eigen::Vector3d) * a.points.size()) == 0;
+  };
+  const std::vector<Eigen::Vector3d> twoStrokes = sculpted->points;
+
+  // Undo: the same bits as the first stroke replayed alone; redo: both strokes again.
+  undo->undo();
   ASSERT_EQ(panel->strokes().size(), 1u);
   FatSculpture replay(original);
   replay.apply(panel->strokes().front());
-  ASSERT_EQ(panel->sculpted()->points.size(), replay.sculpted().points.size());
-  EXPECT_EQ(0,
-    std::memcmp(panel->sculpted()->points.data(),
-      replay.sculpted().points.data(),
-      sizeof(Eigen::Vector3d) * replay.sculpted().points.size()));
+  EXPECT_TRUE(sameBits(*panel->sculpted(), replay.sculpted()));
+  EXPECT_EQ(window.scene()->find(id)->mesh->points, panel->sculpted()->points);
+  undo->redo();
+  ASSERT_EQ(panel->strokes().size(), 2u);
+  EXPECT_EQ(panel->sculpted()->points, twoStrokes);
+
+  // Shift removes: a stroke of negative depth, and the fat there gets thinner (never below the skin).
+  ASSERT_TRUE(panel->brushAt(p, true, Qt::ShiftModifier));
+  panel->finishStroke();
+  ASSERT_EQ(panel->strokes().size(), 3u);
+  EXPECT_LT(panel->strokes().back().depth, 0);
+  EXPECT_LT((panel->sculpted()->points[nearest] - original.points[nearest]).norm(), lift - 1.0);
+  undo->undo();
+  ASSERT_EQ(panel->strokes().size(), 2u);
+  EXPECT_EQ(panel->sculpted()->points, twoStrokes);
+
+  // A no-fat line painted across the brushed place: the vertices it marks stay on the skin.
+  panel->setTool(FatPanel::Tool::PaintNoFat);
+  ASSERT_TRUE(panel->brushAt(p + Eigen::Vector3d(-30, 0, 0), true));
+  ASSERT_TRUE(panel->brushAt(p + Eigen::Vector3d(30, 0, 0), false));
+  panel->finishStroke();
+  panel->setTool(FatPanel::Tool::AddFat);
+  ASSERT_EQ(panel->paintedLines().size(), 1u);
+  EXPECT_EQ(panel->strokes().size(), 2u);
+  EXPECT_LT((panel->sculpted()->points[nearest] - original.points[nearest]).norm(), 1e-9);
+  // The files replayed as `gravida fat` does (marks, then the strokes): the same bits.
+  const fs::path files = gravida::testing::scratchPath("fat-gui", "files");
+  fs::create_directories(files);
+  writeFatStrokes(files / "strokes.json", panel->strokes());
+  writeNoFatMarks(files / "marks.json", panel->marks());
+  FatSculpture fromFiles(original);
+  fromFiles.markNoFat(readNoFatMarks(files / "marks.json"));
+  for (const auto& s : readFatStrokes(files / "strokes.json"))
+  {
+    fromFiles.apply(s);
+  }
+  EXPECT_TRUE(sameBits(*panel->sculpted(), fromFiles.sculpted()));
+  undo->undo(); // the line
+  EXPECT_TRUE(panel->paintedLines().empty());
+  EXPECT_EQ(panel->sculpted()->points, twoStrokes);
+  undo->undo(); // the second stroke
+  ASSERT_EQ(panel->strokes().size(), 1u);
 
   // The layer, in the background.
   QSignalSpy built(panel, &FatPanel::built);
