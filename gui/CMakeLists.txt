@@ -20,11 +20,13 @@ add_library(gravida_gui
   LandmarkCommands.cxx
   MainWindow.cxx
   Scene.cxx
+  SceneModel.cxx
   SceneObject.cxx
   SliceComposer.cxx
   SliceGeometry.cxx
   SliceView.cxx
   ViewGrid.cxx
+  VoxelPanel.cxx
   VolumeView.cxx
   WorkstationArguments.cxx
 )

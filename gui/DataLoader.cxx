@@ -1,5 +1,8 @@
 #include "DataLoader.h"
 
+#include "ModelVoxelization.h"
+#include "SceneModel.h"
+
 #include "CsvLine.h"
 #include "FileFormat.h"
 #include "IOError.h"
@@ -407,6 +410,13 @@ std::vector<SceneObjectPtr> modelFolderObjects(const fs::path& dir)
       out.back()->file = dir / "collision" / (std::string(name) + ".vtp");
     }
   }
+  if (!model.fatTetrahedra.empty() || !model.fatOuter.empty())
+  {
+    // The fat layer as the voxel model takes it (SceneModel.h).
+    out.push_back(
+      makeMeshObject(FatLayerObjectName, MeshRole::Tissue, fatLayerSurface(model), group + "/fat"));
+    out.back()->file = dir / (model.fatTetrahedra.empty() ? "fat/outer.vtp" : "fat/fat.vtu");
+  }
   if (!model.landmarks.empty())
   {
     auto l = std::make_shared<SceneObject>();
@@ -463,8 +473,6 @@ std::map<LabelValue, std::string> voxelTissueDetails(const fs::path& csv, double
   const std::size_t id = column("id"), gabriel = column("gabriel_tissue"),
                     sigma = column("conductivity_s_per_m"), eps = column("relative_permittivity"),
                     rho = column("density_kg_per_m3");
-  std::ostringstream f;
-  f << std::setprecision(4) << frequency / 1e6 << " MHz";
   std::map<LabelValue, std::string> out;
   int row = 1;
   while (std::getline(in, line))
@@ -481,11 +489,8 @@ std::map<LabelValue, std::string> voxelTissueDetails(const fs::path& csv, double
       {
         throw std::invalid_argument("too few fields");
       }
-      std::ostringstream s;
-      s << std::setprecision(3) << "(" << v[gabriel] << ": σ " << std::stod(v[sigma])
-        << " S/m, εr " << std::stod(v[eps]) << " at " << f.str() << ", "
-        << std::lround(std::stod(v[rho])) << " kg/m³)";
-      out[LabelValue(std::stoi(v[id]))] = s.str();
+      out[LabelValue(std::stoi(v[id]))] = tissuePropertyDetail(
+        v[gabriel], std::stod(v[sigma]), std::stod(v[eps]), frequency, std::stod(v[rho]));
     }
     catch (const std::exception& e)
     {
@@ -534,7 +539,7 @@ void planVoxelFolder(LoadPlan& plan, const fs::path& dir, std::vector<fs::path>&
       return o;
     });
   fs::path model = doc.value("model", "");
-  if (model.is_relative() && !fs::exists(model / "body.vtp", ec))
+  if (!model.empty() && model.is_relative() && !fs::exists(model / "body.vtp", ec))
   {
     model = dir.parent_path() / model; // written from the folder above, as the demo does
   }
@@ -555,6 +560,19 @@ bool isPhantomFolder(const fs::path& dir)
   return fs::exists(dir / "labels.nii.gz", ec) || fs::exists(dir / "phantom.json", ec);
 }
 } // namespace
+
+std::string tissuePropertyDetail(const std::string& gabriel,
+  double conductivity,
+  double permittivity,
+  double frequency,
+  double density)
+{
+  std::ostringstream s;
+  s << std::setprecision(3) << "(" << gabriel << ": σ " << conductivity << " S/m, εr "
+    << permittivity << " at " << std::setprecision(4) << frequency / 1e6 << " MHz, "
+    << std::lround(density) << " kg/m³)";
+  return s.str();
+}
 
 LabelTable labelTableFor(const fs::path& labelFile,
   const LabelTable& embedded,

@@ -43,6 +43,14 @@ SceneObjectPtr makeMeshObject(const std::string& name,
 
 /// The label table that goes with a label map file: its own (.seg.nrrd), labels.txt beside it, or
 /// the project's; labels missing from it get generated names and colours.
+/// What the status bar says after a voxel model's tissue name: "(Gabriel tissue: σ 0.5 S/m,
+/// εr 60 at 64 MHz, 1050 kg/m³)".
+std::string tissuePropertyDetail(const std::string& gabriel,
+  double conductivity,
+  double permittivity,
+  double frequency,
+  double density);
+
 LabelTable labelTableFor(const std::filesystem::path& labelFile,
   const LabelTable& embedded,
   const LabelMap& labels);

@@ -6,6 +6,7 @@
 #include "FatStrokesIO.h"
 #include "MainWindow.h"
 #include "Scene.h"
+#include "SceneModel.h"
 #include "VolumeView.h"
 #include "WomanBody.h"
 
@@ -301,16 +302,8 @@ FatPanel::~FatPanel() = default;
 
 QStringList FatPanel::bodyGroups() const
 {
-  std::set<std::string> groups;
-  for (const auto& o : TheScene->objects())
-  {
-    if (o->kind == ObjectKind::Mesh && o->role == MeshRole::Body && o->mesh)
-    {
-      groups.insert(o->group);
-    }
-  }
   QStringList out;
-  for (const auto& g : groups)
+  for (const auto& g : sceneModelGroups(*TheScene))
   {
     out << QString::fromStdString(g);
   }
@@ -745,21 +738,13 @@ bool FatPanel::buildLayer(bool settle)
       try
       {
         *result = buildFatLayer(*skin, *strokes, *marks, options, progress);
-        // The layer's outer sheet, where the fat is thicker than half a millimetre.
-        TriangleMesh sheet;
-        sheet.points = (*result)->outer.points;
-        for (const auto& t : (*result)->outer.triangles)
+        // The layer as the voxel model takes it: the closed surface of its tetrahedra (outer
+        // sheet, inner sheet, walls), cut by the slices into the fat's cross-sections.
+        const auto& r = **result;
+        if (!r.volume.tetrahedra.empty())
         {
-          if ((*result)->thickness[std::size_t(t[0])] > 0.5 ||
-              (*result)->thickness[std::size_t(t[1])] > 0.5 ||
-              (*result)->thickness[std::size_t(t[2])] > 0.5)
-          {
-            sheet.triangles.push_back(t);
-          }
-        }
-        if (!sheet.triangles.empty())
-        {
-          *layer = makeMeshObject("subcutaneous fat", MeshRole::Tissue, std::move(sheet), group);
+          *layer = makeMeshObject(FatLayerObjectName, MeshRole::Tissue,
+            tetrahedralBoundary(r.points, r.volume.tetrahedra), group + "/fat");
         }
       }
       catch (const JobCancelled&)

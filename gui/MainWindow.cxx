@@ -11,6 +11,7 @@
 #include "PosturePanel.h"
 #include "FatPanel.h"
 #include "ReconstructionPanel.h"
+#include "VoxelPanel.h"
 #include "Scene.h"
 #include "SliceView.h"
 #include "ViewGrid.h"
@@ -75,7 +76,8 @@ MainWindow::MainWindow(QWidget* parent)
   toolDock->setObjectName("toolDock");
   toolDock->setWidget(Tools);
   addDockWidget(Qt::RightDockWidgetArea, toolDock);
-  // One tab per tool; later stages (the voxel model) add theirs here.
+  // One tab per tool, down the dock's side so that all of them show.
+  Tools->setTabPosition(QTabWidget::West);
   Display = new DisplayPanel(TheScene, Views->volume(), this);
   Landmarks =
     new LandmarkPanel(TheScene, { Views->slice(0), Views->slice(1), Views->slice(2) }, this);
@@ -83,13 +85,15 @@ MainWindow::MainWindow(QWidget* parent)
   Embedding = new EmbeddingPanel(TheScene, this);
   Posture = new PosturePanel(TheScene, this);
   Fat = new FatPanel(TheScene, Views->volume(), this);
+  Voxels = new VoxelPanel(TheScene, this);
   // Each in a scroll area, so that the panel may be narrower than its forms.
   for (const auto& [panel, name] : { std::pair<QWidget*, const char*>{ Display, "Display" },
          { Landmarks, "Landmarks" },
          { Reconstruction, "Reconstruct" },
          { Embedding, "Embed" },
          { Posture, "Posture" },
-         { Fat, "Fat" } })
+         { Fat, "Fat" },
+         { Voxels, "Voxels" } })
   {
     auto* scroll = new QScrollArea(Tools);
     scroll->setWidget(panel);

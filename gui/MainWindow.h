@@ -33,6 +33,7 @@ class FatPanel;
 class LandmarkPanel;
 class PosturePanel;
 class ReconstructionPanel;
+class VoxelPanel;
 class Scene;
 class SliceView;
 class ViewGrid;
@@ -58,6 +59,7 @@ public:
   EmbeddingPanel* embeddingPanel() const { return Embedding; }
   PosturePanel* posturePanel() const { return Posture; }
   FatPanel* fatPanel() const { return Fat; }
+  VoxelPanel* voxelPanel() const { return Voxels; }
   /// Brings a tool panel's tab to the front.
   void showTool(QWidget* panel);
   /// File > Generate a phantom: the dialog, then runPhantomJob in the background, then opening.
@@ -118,6 +120,7 @@ private:
   EmbeddingPanel* Embedding = nullptr;
   PosturePanel* Posture = nullptr;
   FatPanel* Fat = nullptr;
+  VoxelPanel* Voxels = nullptr;
   QLabel *LpsLabel = nullptr, *RasLabel = nullptr, *ValueLabel = nullptr, *TissueLabel = nullptr;
   QProgressBar* Progress = nullptr;
   QPushButton* CancelButton = nullptr;

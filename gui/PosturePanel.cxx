@@ -1,5 +1,7 @@
 #include "PosturePanel.h"
 
+#include "SceneModel.h"
+
 #include "BackgroundJob.h"
 #include "DataLoader.h"
 #include "MainWindow.h"
@@ -31,17 +33,6 @@ namespace
 QString fixed(double v, int digits = 2)
 {
   return QString::number(v, 'f', digits);
-}
-
-bool hasLandmarks(const LandmarkSet& set)
-{
-  int found = 0;
-  for (const auto& l : set)
-  {
-    found += l.label == landmark_names::RightFemoralHead ||
-             l.label == landmark_names::LeftFemoralHead || l.label == landmark_names::L3L4Disc;
-  }
-  return found == 3;
 }
 
 TriangleMesh moved(TriangleMesh m, const Eigen::Isometry3d& motion)
@@ -286,45 +277,11 @@ void PosturePanel::remember(int id)
 
 WomanModel PosturePanel::assemble(const std::string& group)
 {
-  WomanModel m;
-  BodyId = -1;
-  UfuIds.clear();
-  BodyCollisionIds.clear();
-  for (const auto& o : TheScene->objects())
-  {
-    if (o->kind == ObjectKind::Mesh && o->group == group && o->role == MeshRole::Body && BodyId < 0)
-    {
-      BodyId = o->id;
-      m.body = *o->mesh;
-      m.bodyRegions = o->regions;
-    }
-    else if (o->kind == ObjectKind::Mesh && o->group == group + "/ufu")
-    {
-      m.ufu.push_back({ o->name, *o->mesh });
-      UfuIds.push_back(o->id);
-    }
-    else if (o->kind == ObjectKind::Mesh && o->group == group + "/skeleton")
-    {
-      m.skeleton.push_back({ o->name, *o->mesh });
-    }
-    else if (o->kind == ObjectKind::Mesh && o->group == group + "/collision")
-    {
-      if (o->name == "ufu (collision)")
-      {
-        m.ufuCollision = *o->mesh;
-        UfuIds.push_back(o->id);
-      }
-      else if (o->name == "body (collision)")
-      {
-        m.bodyCollision = *o->mesh;
-        BodyCollisionIds.push_back(o->id);
-      }
-    }
-    else if (o->kind == ObjectKind::Landmarks && o->group == group && hasLandmarks(o->landmarks))
-    {
-      m.landmarks = o->landmarks;
-    }
-  }
+  SceneModelIds ids;
+  WomanModel m = sceneModel(*TheScene, group, &ids);
+  BodyId = ids.body;
+  UfuIds = ids.ufu;
+  BodyCollisionIds = ids.bodyCollision;
   if (BodyId < 0 || m.ufu.empty() || m.ufuCollision.empty() || m.landmarks.empty())
   {
     throw std::invalid_argument(

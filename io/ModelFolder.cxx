@@ -110,7 +110,11 @@ std::string fileStemForTissue(const std::string& name)
 bool isModelFolder(const fs::path& folder)
 {
   std::error_code ec;
-  return fs::is_regular_file(folder / "body.vtp", ec) && fs::is_directory(folder / "ufu", ec);
+  // A body alone is a model too (gravida body, or a fat layer on it): with its skeleton, its fat
+  // or its landmarks beside it.
+  return fs::is_regular_file(folder / "body.vtp", ec) &&
+    (fs::is_directory(folder / "ufu", ec) || fs::is_directory(folder / "skeleton", ec) ||
+      fs::is_directory(folder / "fat", ec) || fs::is_regular_file(folder / "landmarks.mrk.json", ec));
 }
 
 WomanModel readModelFolder(const fs::path& folder, const ModelFolderReadOptions& options)

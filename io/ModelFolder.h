@@ -28,7 +28,8 @@ struct ModelFolderReadOptions
   bool readCollision = true;
 };
 
-/// True when the folder looks like a model folder (it has body.vtp and a ufu/ folder).
+/// True when the folder looks like a model folder: body.vtp with ufu/, skeleton/, fat/ or
+/// landmarks.mrk.json beside it.
 bool isModelFolder(const std::filesystem::path& folder);
 
 /// Reads a model folder. Throws IOError naming the folder or the file when the folder is missing,

@@ -64,7 +64,7 @@ void writeText(const std::filesystem::path& file, const std::string& text)
 }
 } // namespace
 
-void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCallback& progress)
+std::vector<double> checkVoxelizeJob(const VoxelizeJob& job)
 {
   requireOutputFolder(job.outputFolder);
   if (!(job.options.spacing > 0) || !std::isfinite(job.options.spacing))
@@ -90,9 +90,12 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
       throw std::invalid_argument("unknown format '" + f + "' (nifti, mha, gprmax)");
     }
   }
-  auto wants = [&](const char* f)
-  { return std::find(job.formats.begin(), job.formats.end(), f) != job.formats.end(); };
+  return freqs;
+}
 
+void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCallback& progress)
+{
+  checkVoxelizeJob(job);
   reportProgress(progress, 0.0, "reading the model");
   ModelFolderReadOptions read;
   read.requireUfu = false;
@@ -109,11 +112,21 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
   {
     throw IOError(partFile(job.modelFolder, e.part()), e.what() + e.part().size() + 2);
   }
+  writeVoxelModelFolder(job, model, vm, log,
+    [&](double f, const std::string& s) { reportProgress(progress, 0.8 + 0.2 * f, s); });
+}
+
+void writeVoxelModelFolder(const VoxelizeJob& job, const WomanModel& model, const VoxelModel& vm,
+  std::ostream& log, const ProgressCallback& progress)
+{
+  const std::vector<double> freqs = checkVoxelizeJob(job);
+  auto wants = [&](const char* f)
+  { return std::find(job.formats.begin(), job.formats.end(), f) != job.formats.end(); };
   const ImageGeometry& g = vm.labels.geometry;
   const double voxelMl = g.voxelVolume() / 1000.0;
 
   // Everything to write, computed first.
-  reportProgress(progress, 0.8, "tissue properties");
+  reportProgress(progress, 0.0, "tissue properties");
   LabelTable present;
   for (const auto* t : vm.tissues)
   {
@@ -228,7 +241,7 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
   const Eigen::Vector3d ci = g.worldToIndex(centre);
 
   // Write.
-  reportProgress(progress, 0.85, "writing");
+  reportProgress(progress, 0.25, "writing");
   const auto& dir = job.outputFolder;
   std::filesystem::create_directories(dir);
   if (wants("nifti"))
@@ -285,7 +298,9 @@ void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCal
   }
   nlohmann::json doc;
   doc["generator"] = "gravida voxelize";
-  doc["model"] = std::filesystem::absolute(job.modelFolder).lexically_normal().string();
+  doc["model"] = job.modelFolder.empty()
+    ? std::string()
+    : std::filesystem::absolute(job.modelFolder).lexically_normal().string();
   doc["spacing_mm"] = job.options.spacing;
   doc["grid"] = { { "size", g.size },
     { "origin_lps_mm", { g.origin.x(), g.origin.y(), g.origin.z() } },

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "ModelVoxelization.h"
+#include "WomanModel.h"
 #include "Progress.h"
 
 #include <filesystem>
@@ -32,5 +33,16 @@ struct VoxelizeJob
 /// Everything is computed before the first file is written. Throws IOError naming the folder or
 /// the mesh file for bad input, std::invalid_argument for bad options.
 void runVoxelizeJob(const VoxelizeJob& job, std::ostream& log, const ProgressCallback& progress = {});
+
+/// The job's checks (output folder, spacing, frequencies, formats; std::invalid_argument or
+/// IOError): its frequencies, 64 MHz when it names none.
+std::vector<double> checkVoxelizeJob(const VoxelizeJob& job);
+
+/// Writes `vm`, the voxel model of `model` (voxelizeModel with job.options), into
+/// job.outputFolder as runVoxelizeJob does (the formats, tissue tables, pictures, report.json);
+/// job.modelFolder is recorded as the folder the model came from (empty: none, as the
+/// workstation's model computed in memory). The workstation's "Save voxel model" calls it.
+void writeVoxelModelFolder(const VoxelizeJob& job, const WomanModel& model, const VoxelModel& vm,
+  std::ostream& log, const ProgressCallback& progress = {});
 
 } // namespace gravida

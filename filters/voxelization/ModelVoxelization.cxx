@@ -102,22 +102,28 @@ std::vector<VoxelTissue> modelTissues(const WomanModel& model, const TissuePrope
   {
     add("maternal bone", "skeleton/" + b.name, b.mesh);
   }
-  if (!model.fatTetrahedra.empty())
+  if (!model.fatTetrahedra.empty() || !model.fatOuter.empty())
   {
-    add("subcutaneous fat", "fat/fat.vtu", tetrahedralBoundary(model.fatPoints, model.fatTetrahedra));
-  }
-  else if (!model.fatOuter.empty())
-  {
-    TriangleMesh shell = model.fatOuter;
-    if (!model.fatInner.empty())
-    {
-      TriangleMesh inner = model.fatInner;
-      flipOrientation(inner);
-      appendMesh(shell, inner);
-    }
-    add("subcutaneous fat", "fat/outer.vtp", shell);
+    add("subcutaneous fat", model.fatTetrahedra.empty() ? "fat/outer.vtp" : "fat/fat.vtu",
+      fatLayerSurface(model));
   }
   return out;
+}
+
+TriangleMesh fatLayerSurface(const WomanModel& model)
+{
+  if (!model.fatTetrahedra.empty())
+  {
+    return tetrahedralBoundary(model.fatPoints, model.fatTetrahedra);
+  }
+  TriangleMesh shell = model.fatOuter;
+  if (!model.fatInner.empty())
+  {
+    TriangleMesh inner = model.fatInner;
+    flipOrientation(inner);
+    appendMesh(shell, inner);
+  }
+  return shell;
 }
 
 std::size_t voxelModelBytes(const WomanModel& model, double spacing, double margin)

@@ -54,6 +54,10 @@ struct VoxelModel
 /// The tissues of a model (name, meshes), before voxelisation: body, UFU tissues, bones, fat.
 std::vector<VoxelTissue> modelTissues(const WomanModel& model, const TissuePropertyTable& properties);
 
+/// The fat layer's closed surface as the voxel model takes it: the boundary of its tetrahedra, else
+/// the outer sheet with the inner one reversed (a shell); empty when the model has no fat.
+TriangleMesh fatLayerSurface(const WomanModel& model);
+
 /// The bytes voxelising the model at `spacing` needs at its peak (the grid twice).
 std::size_t voxelModelBytes(const WomanModel& model, double spacing, double margin = -1);
 

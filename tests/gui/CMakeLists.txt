@@ -50,6 +50,11 @@ gravida_add_gui_test(gravida_workstation_posture_tests SOURCES PostureGuiTest.cx
 target_include_directories(gravida_workstation_posture_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/tests/filters/deformation)
 
+# The voxel tool: a model voxelised in the background, paged, saved (seconds).
+gravida_add_gui_test(gravida_workstation_voxel_tests SOURCES VoxelGuiTest.cxx LABEL gui TIMEOUT 300)
+target_include_directories(gravida_workstation_voxel_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/tests/filters/deformation)
+
 # The fat tool: a pick in 3-D, strokes, undo, the layer in the background (seconds).
 gravida_add_gui_test(gravida_workstation_fat_tests SOURCES FatGuiTest.cxx LABEL gui TIMEOUT 300)
 target_include_directories(gravida_workstation_fat_tests PRIVATE

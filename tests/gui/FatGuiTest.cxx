@@ -4,8 +4,9 @@
 // at the centre), a stroke undone and redone through the scene's undo stack (the same bits as a
 // replay of the strokes), fat removed with Shift, a no-fat line painted (its vertices stay on the
 // skin; strokes and marks saved and replayed as `gravida fat` does give the same bits), the brush's
-// circle under the mouse, and the layer built in the background (its tetrahedra hold the volume
-// between the skins within 1 %, and it is shown).
+// circle under the mouse, the layer built in the background (its tetrahedra hold the volume
+// between the skins within 1 %, and it is shown), and the model with its layer voxelised by the
+// voxel tool.
 #include "AnalyticMeshes.h"
 #include "PhysicsSupport.h"
 #include "TrunkModel.h"
@@ -18,6 +19,7 @@
 #include "ModelFolder.h"
 #include "Scene.h"
 #include "VolumeView.h"
+#include "VoxelPanel.h"
 
 #include <QSignalSpy>
 #include <QUndoStack>
@@ -185,8 +187,34 @@ TEST(FatTool, PicksBrushesUndoesAndBuildsTheLayer)
   bool shown = false;
   for (const auto& o : window.scene()->objects())
   {
-    shown = shown || (o->name == "subcutaneous fat" && o->group == group.toStdString());
+    shown = shown || (o->name == "subcutaneous fat" && o->group == group.toStdString() + "/fat");
   }
   EXPECT_TRUE(shown);
   EXPECT_FALSE(panel->results()->toPlainText().isEmpty());
+
+  // The voxel tool takes the scene's model with its layer: the fat's voxels hold the tetrahedra's
+  // volume within a tenth of a voxel layer over the layer's surface (the voxel model's own bound:
+  // the layer is 0.5-6 mm thick, a few voxels at most).
+  VoxelPanel* voxels = window.voxelPanel();
+  voxels->selectModel(group);
+  voxels->setSpacing(1.5);
+  QSignalSpy voxelized(voxels, &VoxelPanel::voxelized);
+  ASSERT_TRUE(voxels->voxelize());
+  ASSERT_TRUE(voxelized.wait(120000));
+  ASSERT_TRUE(voxelized.at(0).at(0).toBool());
+  const VoxelModel& vm = *voxels->result();
+  bool found = false;
+  for (std::size_t i = 0; i < vm.tissues.size(); ++i)
+  {
+    if (vm.tissues[i]->name == "subcutaneous fat")
+    {
+      found = true;
+      const auto& f = vm.figures[i];
+      const double fat = double(f.voxels) * vm.labels.geometry.voxelVolume();
+      EXPECT_NEAR(f.meshVolume, r.volume.tetrahedraVolume, 0.01 * r.volume.tetrahedraVolume);
+      EXPECT_NEAR(fat, r.volume.tetrahedraVolume, 0.1 * f.meshArea * 1.5);
+      EXPECT_TRUE(f.volumeAgrees);
+    }
+  }
+  EXPECT_TRUE(found);
 }

@@ -48,6 +48,22 @@ WomanModel smallModel()
 }
 } // namespace
 
+TEST(ModelFolder, ABodyWithItsLandmarksIsAModelAndAMeshAloneIsNot)
+{
+  WomanModel m;
+  m.body = gravida::testing::icosphere(300, 2);
+  const fs::path alone = gravida::testing::scratchPath("modelfolder", "body-alone");
+  writeModelFolder(alone, m);
+  EXPECT_FALSE(isModelFolder(alone)); // body.vtp only: a folder of meshes
+  m.landmarks = { { landmark_names::L3L4Disc, { 0, 40, 950 }, "" } };
+  const fs::path withLandmarks = gravida::testing::scratchPath("modelfolder", "body-landmarks");
+  writeModelFolder(withLandmarks, m);
+  EXPECT_TRUE(isModelFolder(withLandmarks)); // as gravida body writes it
+  ModelFolderReadOptions options;
+  options.requireUfu = false;
+  EXPECT_EQ(readModelFolder(withLandmarks, options).landmarks.size(), 1u);
+}
+
 TEST(ModelFolder, WhatIsWrittenIsReadBack)
 {
   const fs::path dir = gravida::testing::scratchPath("modelfolder", "model");
