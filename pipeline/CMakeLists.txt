@@ -1,6 +1,8 @@
 # gravida_pipeline: the stages strung together, progress and reports; the `gravida` program.
 add_library(gravida_pipeline
   BodyCommand.cxx
+  BuildCommand.cxx
+  ContentHash.cxx
   ConvertCommand.cxx
   DielectricCommand.cxx
   EmbedCommand.cxx
@@ -13,12 +15,15 @@ add_library(gravida_pipeline
   SnapshotCommand.cxx
   VoxelizeCommand.cxx
   MeshRender.cxx
+  SceneFile.cxx
   TerminalProgress.cxx
 )
 target_include_directories(gravida_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gravida_pipeline PUBLIC gravida_io gravida_filters
   PRIVATE nlohmann_json::nlohmann_json)
 gravida_target_warnings(gravida_pipeline)
+set_source_files_properties(ContentHash.cxx PROPERTIES COMPILE_DEFINITIONS
+  GRAVIDA_VERSION="${PROJECT_VERSION}")
 
 add_executable(gravida gravida.cxx)
 target_link_libraries(gravida PRIVATE gravida_pipeline CLI11::CLI11)

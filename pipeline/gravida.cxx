@@ -1,5 +1,7 @@
 // The `gravida` command line: one subcommand per job. It only composes library calls.
 #include "BodyCommand.h"
+#include "BuildCommand.h"
+#include "ContentHash.h"
 #include "ConvertCommand.h"
 #include "DielectricCommand.h"
 #include "EmbedCommand.h"
@@ -56,7 +58,7 @@ int main(int argc, char** argv)
   }
   CLI::App app{ "Gravida: computational models of pregnant women for electromagnetic dosimetry" };
   app.require_subcommand(1);
-  app.set_version_flag("--version", "gravida 0.1.0");
+  app.set_version_flag("--version", [] { return gravida::programIdentity(); });
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "No progress bar");
 
@@ -262,6 +264,21 @@ int main(int argc, char** argv)
   fat->add_flag("--no-render", fatNoRender, "Skip fat.png");
   fat->add_option("-o,--output", fatOut, "Output folder")->required();
 
+  // build
+  auto* buildCmd = app.add_subcommand("build",
+    "Build a model from a scene file (docs/scene.md): every stage it asks for, in order, each kept "
+    "in a cache so that a change reruns only the stages after it; OUT is replaced in one step");
+  gravida::BuildJob buildJob;
+  std::string buildScene, buildOut, buildCache;
+  buildCmd->add_option("SCENE", buildScene, "Scene file (JSON)")->required();
+  buildCmd->add_option("--set", buildJob.settings,
+    "Override one value of the scene by its dotted key, e.g. voxels.spacing_mm=1 (repeatable)");
+  buildCmd->add_flag("--dry-run", buildJob.dryRun,
+    "Print the stages, one a line, with what would run and what is cached; build nothing");
+  buildCmd->add_option("--cache", buildCache,
+    "Cache folder of the stages' results (default: .gravida-cache beside OUT)");
+  buildCmd->add_option("-o,--output", buildOut, "Output folder")->required();
+
   // reconstruct
   auto* recon = app.add_subcommand(
     "reconstruct", "Smooth closed meshes of every tissue of a label map (MLS point set surfaces)");
@@ -457,6 +474,16 @@ int main(int argc, char** argv)
       fatJob.outputFolder = fatOut;
       gravida::TerminalProgress bar(quiet);
       gravida::runFatJob(fatJob, std::cout, bar.callback("fat"));
+    }
+    else if (buildCmd->parsed())
+    {
+      buildJob.scene = buildScene;
+      buildJob.outputFolder = buildOut;
+      if (!buildCache.empty())
+        buildJob.cacheFolder = buildCache;
+      gravida::TerminalProgress bar(quiet || buildJob.dryRun);
+      buildJob.progress = [&bar](const std::string& stage) { return bar.callback(stage); };
+      gravida::runBuildJob(buildJob, std::cout);
     }
     else if (recon->parsed())
     {

@@ -32,6 +32,23 @@ target_compile_definitions(gravida_hosting_tests PRIVATE GRAVIDA_EXE="$<TARGET_F
 add_dependencies(gravida_hosting_tests gravida)
 vtk_module_autoinit(TARGETS gravida_hosting_tests MODULES ${VTK_LIBRARIES})
 
+# The scene format and the build's plan (dry runs, no stage runs): label unit.
+gravida_add_gtest(gravida_scene_tests
+  SOURCES SceneTest.cxx
+  LIBS gravida_pipeline nlohmann_json::nlohmann_json)
+
+# `gravida build` of the 13-week scene end to end, its cache, a failed stage, a killed build
+# (about a minute and a half): label slow.
+gravida_add_gtest(gravida_build_tests
+  SOURCES BuildTest.cxx
+  LIBS gravida_io gravida_filters nlohmann_json::nlohmann_json
+  LABEL slow
+  TIMEOUT 900
+  ONE_PROCESS)
+target_compile_definitions(gravida_build_tests PRIVATE GRAVIDA_EXE="$<TARGET_FILE:gravida>"
+  GRAVIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(gravida_build_tests gravida)
+
 # `gravida register` on small landmark files (well under a second a run): label unit.
 gravida_add_gtest(gravida_register_tests
   SOURCES RegisterCommandTest.cxx

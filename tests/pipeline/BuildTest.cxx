@@ -1,0 +1,149 @@
+// `gravida build` end to end on the seeds' 13-week model (examples/models/13wa-us.json): every
+// stage runs once; changing the voxel size reruns the voxelisation only; a stage that fails and a
+// build killed in the middle of a stage leave the previous OUT exactly as it was, and the next
+// build resumes from the cache; an OUT that is not a build's folder is refused.
+#include "CliRun.h"
+#include "ImageIO.h"
+#include "ModelFolder.h"
+#include "TestSupport.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+using namespace gravida;
+using gravida::testing::gravidaRun;
+using gravida::testing::runCommand;
+namespace fs = std::filesystem;
+
+namespace
+{
+const std::string Scene = std::string(GRAVIDA_SOURCE_DIR) + "/examples/models/13wa-us.json";
+
+std::string slurp(const fs::path& f)
+{
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string statuses(const fs::path& out)
+{
+  const auto doc = nlohmann::json::parse(slurp(out / "build.json"));
+  std::string s;
+  for (const auto& st : doc["stages"])
+  {
+    s += st["name"].get<std::string>() + ":" + st["status"].get<std::string>() + " ";
+  }
+  return s;
+}
+
+std::string build(const fs::path& out, const std::string& extra = "")
+{
+  return "build " + Scene + " --set outputs.pictures=false " + extra + " -o " + out.string();
+}
+} // namespace
+
+TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
+{
+  const fs::path dir = gravida::testing::scratchPath("build", "models");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path out = dir / "m13";
+
+  // From an empty cache: every stage runs.
+  auto r = gravidaRun(build(out));
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_EQ(statuses(out), "phantom:ran reconstruct:ran embed:ran voxelize:ran ");
+  for (const char* f : { "phantom/labels.nii.gz", "reconstruct/report.json", "embed/embed.json",
+         "voxelize/labels.nii.gz", "model/body.vtp", "log.txt" })
+  {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  EXPECT_EQ(fs::read_symlink(out / "model"), "embed");
+  const WomanModel model = readModelFolder(out / "model");
+  EXPECT_EQ(model.ufu.size(), 5u);
+  EXPECT_NE(slurp(out / "log.txt").find("4/4 voxelize"), std::string::npos);
+  EXPECT_EQ(slurp(out / "log.txt").find(".partial-"), std::string::npos); // the final paths
+  const auto doc = nlohmann::json::parse(slurp(out / "build.json"));
+  EXPECT_EQ(doc["options"]["voxels"]["spacing_mm"], 2);
+  EXPECT_EQ(doc["options"]["outputs"]["pictures"], false);
+
+  // Only the voxel size changed: only the voxelisation runs.
+  r = gravidaRun(build(out, "--set voxels.spacing_mm=4"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached voxelize:ran ");
+  EXPECT_DOUBLE_EQ(readLabelMap(out / "voxelize/labels.nii.gz").geometry.spacing[0], 4.0);
+  const std::string before = slurp(out / "build.json");
+
+  // A stage that fails: a strokes file that is not JSON. OUT is as it was.
+  const fs::path strokes = dir / "bad.strokes.json";
+  std::ofstream(strokes) << "{ \"strokes\": [";
+  r = gravidaRun(build(out, "--set voxels.spacing_mm=4 --set fat.strokes=" + strokes.string()));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("the fat stage failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.strokes.json"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(out / "build.json"), before);
+
+  // Killed in the middle of the voxelisation: OUT is as it was; the next build resumes.
+  const fs::path cache = dir / ".gravida-cache";
+  r = runCommand("sh -c '" + std::string(GRAVIDA_EXE) + " -q " +
+                 build(out, "--set voxels.spacing_mm=3") + " >/dev/null 2>&1 & echo $!'");
+  const pid_t pid = pid_t(std::stol(r.out));
+  bool caught = false;
+  for (int i = 0; i < 600 && !caught; ++i)
+  {
+    for (const auto& e : fs::directory_iterator(cache))
+    {
+      const std::string name = e.path().filename().string();
+      caught = caught || (name.rfind("voxelize-", 0) == 0 && name.find(".partial-") != std::string::npos);
+    }
+    if (!caught)
+    {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  ASSERT_TRUE(caught) << "the voxelisation never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300)); // into the stage's work
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  for (int i = 0; i < 100 && ::kill(pid, 0) == 0; ++i)
+  {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20)); // reaped by init
+  }
+  EXPECT_EQ(slurp(out / "build.json"), before);
+  EXPECT_DOUBLE_EQ(readLabelMap(out / "voxelize/labels.nii.gz").geometry.spacing[0], 4.0);
+  std::size_t voxelModels = 0;
+  for (const auto& e : fs::directory_iterator(cache))
+  {
+    const std::string name = e.path().filename().string();
+    voxelModels += name.rfind("voxelize-", 0) == 0 && name.find(".partial-") == std::string::npos;
+  }
+  EXPECT_EQ(voxelModels, 2u); // 2 and 4 mm: the 3 mm one was stopped
+  r = gravidaRun(build(out, "--set voxels.spacing_mm=3"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached voxelize:ran ");
+  for (const auto& e : fs::directory_iterator(cache))
+  {
+    EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
+  }
+  for (const auto& e : fs::directory_iterator(dir))
+  {
+    EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
+  }
+
+  // An OUT that is not a build's folder is refused, and left alone.
+  const fs::path mine = dir / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "notes.txt") << "keep";
+  r = gravidaRun(build(mine));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is not a gravida build folder"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(mine / "notes.txt"), "keep");
+}

@@ -1,0 +1,214 @@
+// The scene format (pipeline/SceneFile.h) and the build's plan (BuildCommand.h, dry runs): every
+// refusal names the file, the key and the problem; the defaults are filled in; --set reads JSON
+// or strings; the stages a scene asks for; and the cache keys: a change reruns exactly the stages
+// after it (the keys of the stages before it stay).
+#include "BuildCommand.h"
+#include "SceneFile.h"
+#include "TestSupport.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+using namespace gravida;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace
+{
+fs::path writeScene(const std::string& name, const json& doc)
+{
+  const fs::path dir = gravida::testing::scratchPath("scene", "scenes");
+  fs::create_directories(dir);
+  const fs::path file = dir / name;
+  std::ofstream(file) << doc.dump(2);
+  return file;
+}
+
+json phantomScene()
+{
+  return { { "gravida_scene", 1 }, { "unit", { { "phantom", { { "ga_weeks", 13 }, { "modality", "us" } } } } } };
+}
+
+std::string refusal(const json& doc)
+{
+  try
+  {
+    parseScene(doc, "/tmp/s.json");
+  }
+  catch (const SceneError& e)
+  {
+    return e.what();
+  }
+  return "accepted";
+}
+
+/// The dry run's stages: name -> key.
+std::map<std::string, std::string> plan(const fs::path& scene, const std::vector<std::string>& sets = {})
+{
+  BuildJob job;
+  job.scene = scene;
+  job.settings = sets;
+  job.outputFolder = scene.parent_path() / "out";
+  job.dryRun = true;
+  std::ostringstream out;
+  std::map<std::string, std::string> keys;
+  for (const auto& s : runBuildJob(job, out).stages)
+  {
+    EXPECT_EQ(s.status, "run") << s.name;
+    keys[s.name] = s.key;
+  }
+  return keys;
+}
+} // namespace
+
+TEST(Scene, TheSmallestSceneGetsEveryDefault)
+{
+  const SceneDescription d = parseScene(phantomScene(), "/tmp/s.json");
+  ASSERT_TRUE(d.phantom);
+  EXPECT_EQ(d.phantom->gestationalAgeWeeks, 13);
+  EXPECT_EQ(d.phantom->modality, Modality::Ultrasound);
+  EXPECT_EQ(d.reconstructionMethod, "mls");
+  EXPECT_EQ(d.body, "builtin");
+  EXPECT_EQ(d.bodyParameters.stature, 1670);
+  EXPECT_EQ(d.posture.posture, Posture::Supine);
+  EXPECT_FALSE(d.fat);
+  ASSERT_TRUE(d.voxels);
+  EXPECT_EQ(d.voxels->spacing, 2);
+  EXPECT_EQ(d.frequencies, std::vector<double>{ 64e6 });
+  // The document as used says every value.
+  EXPECT_EQ(d.document["voxels"]["spacing_mm"], 2);
+  EXPECT_EQ(d.document["posture"]["angle_deg"], 35);
+  EXPECT_EQ(d.document["unit"]["phantom"]["presentation"], "cephalic");
+  EXPECT_EQ(d.document["materials"]["fat"]["young_kpa"], 3.25);
+  EXPECT_TRUE(d.document["fat"].is_null());
+  // Read again, the document as used gives the same document.
+  EXPECT_EQ(parseScene(d.document, "/tmp/s.json").document, d.document);
+}
+
+TEST(Scene, RefusalsNameTheKeyAndTheProblem)
+{
+  json doc = phantomScene();
+  doc["voxels"] = { { "spacin_mm", 1 } };
+  std::string why = refusal(doc);
+  EXPECT_NE(why.find("/tmp/s.json: voxels.spacin_mm: is not a key of voxels"), std::string::npos) << why;
+  EXPECT_NE(why.find("spacing_mm"), std::string::npos) << why; // the known keys
+
+  doc = phantomScene();
+  doc["unit"]["phantom"]["ga_weeks"] = 41;
+  why = refusal(doc);
+  EXPECT_NE(why.find("unit.phantom.ga_weeks: 41 is outside [8, 40]"), std::string::npos) << why;
+
+  doc = phantomScene();
+  doc["posture"] = { { "name", "sitting" } };
+  why = refusal(doc);
+  EXPECT_NE(why.find("posture.name: 'sitting' is not one of supine, standing"), std::string::npos) << why;
+
+  doc = phantomScene();
+  doc["voxels"] = { { "spacing_mm", "2" } };
+  why = refusal(doc);
+  EXPECT_NE(why.find("voxels.spacing_mm: must be a number, not a string"), std::string::npos) << why;
+
+  doc = phantomScene();
+  doc["gravida_scene"] = 2;
+  why = refusal(doc);
+  EXPECT_NE(why.find("gravida_scene: version 2 is newer"), std::string::npos) << why;
+
+  doc = phantomScene();
+  doc.erase("gravida_scene");
+  EXPECT_NE(refusal(doc).find("gravida_scene: is missing"), std::string::npos);
+
+  doc = phantomScene();
+  doc["unit"]["segmentation"] = { { "labels", "l.nii.gz" } };
+  EXPECT_NE(refusal(doc).find("unit: has both a phantom and a segmentation"), std::string::npos);
+
+  doc = { { "gravida_scene", 1 }, { "unit", { { "segmentation", { { "labels", "nowhere.nii.gz" }, { "landmarks", "l.mrk.json" } } } } } };
+  why = refusal(doc);
+  EXPECT_NE(why.find("unit.segmentation.labels: 'nowhere.nii.gz' does not exist"), std::string::npos) << why;
+
+  doc = phantomScene();
+  doc["fat"] = { { "settle", true } };
+  EXPECT_NE(refusal(doc).find("fat.strokes: is required"), std::string::npos);
+
+  doc = { { "gravida_scene", 1 }, { "unit", { { "phantom", { { "ga_weeks", 13 } } } } }, { "reconstruction", { { "method", "truth" } } } };
+  EXPECT_EQ(refusal(doc), "accepted");
+
+  // A file that is not JSON: the file and the problem.
+  const fs::path bad = gravida::testing::scratchPath("scene", "bad.json");
+  std::ofstream(bad) << "{ \"gravida_scene\": 1, ";
+  try
+  {
+    readScene(bad);
+    ADD_FAILURE() << "accepted";
+  }
+  catch (const SceneError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(bad.string() + ": is not JSON"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scene, SetReadsJsonOrStringsByDottedKeys)
+{
+  json doc = phantomScene();
+  applySceneSetting(doc, "voxels.spacing_mm=1");
+  applySceneSetting(doc, "posture.name=standing");
+  applySceneSetting(doc, "frequencies_hz=[64e6,128e6]");
+  applySceneSetting(doc, "voxels.formats=[\"nifti\"]");
+  const SceneDescription d = parseScene(doc, "/tmp/s.json");
+  EXPECT_EQ(d.voxels->spacing, 1);
+  EXPECT_EQ(d.posture.posture, Posture::Standing);
+  EXPECT_EQ(d.frequencies, (std::vector<double>{ 64e6, 128e6 }));
+  EXPECT_EQ(d.voxels->formats, std::vector<std::string>{ "nifti" });
+  applySceneSetting(doc, "voxels=null");
+  EXPECT_FALSE(parseScene(doc, "/tmp/s.json").voxels);
+  EXPECT_THROW(applySceneSetting(doc, "spacing"), SceneError);
+  EXPECT_THROW(applySceneSetting(doc, "unit.phantom.ga_weeks.x=1"), SceneError); // 13 is no object
+  EXPECT_THROW(applySceneSetting(doc, "a..b=1"), SceneError);
+}
+
+TEST(Scene, ThePlanHasTheStagesTheSceneAsksFor)
+{
+  const fs::path strokes = gravida::testing::scratchPath("scene", "scenes/s.strokes.json");
+  fs::create_directories(strokes.parent_path());
+  std::ofstream(strokes) << R"({"strokes": []})";
+  const fs::path scene = writeScene("plan.json", phantomScene());
+  auto names = [](const std::map<std::string, std::string>& p)
+  {
+    std::string s;
+    for (const char* n : { "phantom", "reconstruct", "embed", "simulate", "fat", "voxelize" })
+    {
+      s += p.count(n) ? std::string(n) + " " : "";
+    }
+    return s;
+  };
+  EXPECT_EQ(names(plan(scene)), "phantom reconstruct embed voxelize ");
+  EXPECT_EQ(names(plan(scene, { "posture.name=standing", "fat.strokes=s.strokes.json" })),
+    "phantom reconstruct embed simulate fat voxelize ");
+  EXPECT_EQ(names(plan(scene, { "reconstruction.method=truth", "voxels=null" })), "phantom embed ");
+}
+
+TEST(Scene, AChangeRerunsOnlyTheStagesAfterIt)
+{
+  const fs::path scene = writeScene("keys.json", phantomScene());
+  const auto base = plan(scene, { "posture.name=standing" });
+  const auto voxels = plan(scene, { "posture.name=standing", "voxels.spacing_mm=1" });
+  const auto angle = plan(scene, { "posture.name=standing", "posture.angle_deg=20" });
+  const auto body = plan(scene, { "posture.name=standing", "body.stature_mm=1600" });
+  const auto unit = plan(scene, { "posture.name=standing", "unit.phantom.seed=2" });
+  auto changed = [&](const std::map<std::string, std::string>& p)
+  {
+    std::string s;
+    for (const char* n : { "phantom", "reconstruct", "embed", "simulate", "voxelize" })
+    {
+      s += p.at(n) != base.at(n) ? std::string(n) + " " : "";
+    }
+    return s;
+  };
+  EXPECT_EQ(changed(voxels), "voxelize ");
+  EXPECT_EQ(changed(angle), "simulate voxelize ");
+  EXPECT_EQ(changed(body), "embed simulate voxelize ");
+  EXPECT_EQ(changed(unit), "phantom reconstruct embed simulate voxelize ");
+  EXPECT_EQ(plan(scene, { "posture.name=standing" }), base); // the same scene, the same keys
+}
