@@ -272,6 +272,7 @@ std::vector<StagePlan> planStages(const SceneDescription& d)
       job.modelFolder = in.at(0);
       job.strokes = fat.strokes;
       job.noFat = fat.noFat;
+      job.strokesOnRestBody = fat.drawnOn == "rest";
       job.options = fat.options;
       job.render = pictures;
       job.outputFolder = out;

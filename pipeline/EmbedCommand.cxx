@@ -177,7 +177,15 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
       job.bodySpacing,
       [&](double f, const std::string&)
       { reportProgress(progress, 0.05 + 0.15 * f, "body: meshing"); });
-    bodyJson = { { "source", "built-in woman body" }, { "stature_mm", body.parameters().stature } };
+    // Everything a later stage needs to make the same body at rest (the fat stage carries lines
+    // drawn on it to the model's skin, vertex by vertex).
+    const BodyParameters& bp = body.parameters();
+    bodyJson = { { "source", "built-in woman body" }, { "stature_mm", bp.stature },
+      { "parameters_mm",
+        { { "bust", bp.bust }, { "under_bust", bp.underBust }, { "waist", bp.waist },
+          { "hip", bp.hip }, { "thigh", bp.thigh }, { "shoulder_breadth", bp.shoulderBreadth },
+          { "hip_breadth", bp.hipBreadth } } },
+      { "spacing_mm", job.bodySpacing } };
   }
   else
   {

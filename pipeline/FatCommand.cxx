@@ -41,6 +41,8 @@ struct Provenance
 {
   Posture posture = Posture::Supine;
   std::optional<double> builtInStature; ///< mm, when the body is the built-in one
+  BodyParameters builtInParameters;     ///< its measurements (embed.json's, else the stature's)
+  double builtInSpacing = 4;            ///< its surface grid, mm
   nlohmann::json body;                  ///< the "body" block, passed on
 };
 
@@ -62,48 +64,77 @@ Provenance provenance(const fs::path& folder)
       p.body.contains("stature_mm") && p.body["stature_mm"].is_number())
   {
     p.builtInStature = p.body["stature_mm"].get<double>();
+    p.builtInParameters = BodyParameters::forStature(*p.builtInStature);
+    if (p.body.contains("parameters_mm") && p.body["parameters_mm"].is_object())
+    {
+      const auto& m = p.body["parameters_mm"];
+      BodyParameters& b = p.builtInParameters;
+      for (const auto& [key, member] :
+        { std::pair<const char*, double*>{ "bust", &b.bust }, { "under_bust", &b.underBust },
+          { "waist", &b.waist }, { "hip", &b.hip }, { "thigh", &b.thigh },
+          { "shoulder_breadth", &b.shoulderBreadth }, { "hip_breadth", &b.hipBreadth } })
+      {
+        if (m.contains(key) && m[key].is_number())
+        {
+          *member = m[key].get<double>();
+        }
+      }
+    }
+    if (p.body.contains("spacing_mm") && p.body["spacing_mm"].is_number())
+    {
+      p.builtInSpacing = p.body["spacing_mm"].get<double>();
+    }
   }
   return p;
 }
 
-// The built-in body's default lines on the model's skin. A standing skin has moved: the lines,
-// drawn on the body at rest (the built-in body meshed as embed meshes it, the same points in the
-// same order), are carried vertex by vertex.
-NoFatMarks defaultMarksOn(const WomanModel& model,
-  const Provenance& p,
-  std::vector<std::string>& warnings)
+// Points drawn on the built-in body at rest, carried to the model's skin: each moves as the rest
+// skin's vertex nearest to it moved. The model's skin has the rest body's points in their order,
+// moved (embed's hosting of a large uterus and the standing posture move them, keep them): an
+// undeformed skin leaves the points where they are. False when the skin's points are not the rest
+// body's.
+bool carryFromRestBody(const WomanModel& model, const Provenance& p, std::vector<Eigen::Vector3d*> points)
 {
-  const WomanBody woman(BodyParameters::forStature(*p.builtInStature));
-  NoFatMarks marks = defaultNoFatMarks(woman);
-  if (p.posture == Posture::Supine)
-  {
-    return marks;
-  }
-  const TriangleMesh rest = woman.mesh().mesh;
+  const WomanBody woman(p.builtInParameters);
+  const TriangleMesh rest = woman.mesh(p.builtInSpacing).mesh;
   if (rest.points.size() != model.body.points.size())
   {
-    warnings.push_back("the default no-fat lines are placed on the skin as it is (its points are "
-                       "not the built-in body's at rest)");
-    return marks;
+    return false;
   }
   const PointCloudIndex index(rest.points);
   std::vector<std::size_t> nearest;
   std::vector<double> d2;
-  auto carry = [&](Eigen::Vector3d& q)
+  for (Eigen::Vector3d* q : points)
   {
-    index.nearest(q, 1, nearest, d2);
-    q = model.body.points[nearest.front()];
-  };
+    index.nearest(*q, 1, nearest, d2);
+    *q += model.body.points[nearest.front()] - rest.points[nearest.front()];
+  }
+  return true;
+}
+
+// The built-in body's default lines on the model's skin: drawn on the body at rest, carried to
+// the skin as it is (hosting a large uterus or standing moved it).
+NoFatMarks defaultMarksOn(const WomanModel& model,
+  const Provenance& p,
+  std::vector<std::string>& warnings)
+{
+  NoFatMarks marks = defaultNoFatMarks(WomanBody(p.builtInParameters));
+  std::vector<Eigen::Vector3d*> points;
   for (auto& q : marks.points)
   {
-    carry(q);
+    points.push_back(&q);
   }
   for (auto& line : marks.lines)
   {
     for (auto& q : line)
     {
-      carry(q);
+      points.push_back(&q);
     }
+  }
+  if (!carryFromRestBody(model, p, points))
+  {
+    warnings.push_back("the default no-fat lines are placed on the skin as it is (its points are "
+                       "not the built-in body's at rest)");
   }
   return marks;
 }
@@ -123,7 +154,7 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
     throw IOError(job.outputFolder, "is the input model folder: write the fat model elsewhere");
   }
   reportProgress(progress, 0.0, "reading");
-  const std::vector<FatStroke> strokes = readFatStrokes(job.strokes);
+  std::vector<FatStroke> strokes = readFatStrokes(job.strokes);
   // A body alone takes a fat layer too (ufu/ is not required).
   ModelFolderReadOptions read;
   read.requireUfu = false;
@@ -134,6 +165,29 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   }
   const Provenance origin = provenance(job.modelFolder);
   std::vector<std::string> warnings;
+  if (job.strokesOnRestBody)
+  {
+    if (!origin.builtInStature)
+    {
+      throw IOError(job.modelFolder, "the strokes were drawn on the built-in body at rest, and this "
+                                     "model's body is not the built-in one");
+    }
+    reportProgress(progress, 0.01, "the strokes onto the model's skin");
+    std::vector<Eigen::Vector3d*> points;
+    for (auto& s : strokes)
+    {
+      for (auto& q : s.points)
+      {
+        points.push_back(&q);
+      }
+    }
+    if (!carryFromRestBody(model, origin, points))
+    {
+      throw IOError(job.modelFolder / "body.vtp",
+        "has not the built-in body's points: the strokes drawn on the body at rest cannot be "
+        "carried onto it");
+    }
+  }
 
   NoFatMarks marks;
   std::string marksSource = job.noFat;

@@ -22,6 +22,10 @@ struct FatJob
 {
   std::filesystem::path modelFolder;
   std::filesystem::path strokes;
+  /// The strokes were drawn on the built-in body at rest (gravida body's skin): each point is
+  /// carried onto the model's skin as the rest skin's nearest vertex moved (the hosting of a large
+  /// uterus, the standing posture), as the default no-fat lines are.
+  bool strokesOnRestBody = false;
   /// A marks file, "default" (the built-in body's lines), "none", or empty: "default" when the
   /// model's body is the built-in one, else "none".
   std::string noFat;

@@ -254,6 +254,52 @@ void readMaterial(Section s, ElasticMaterial& m, double young, double poisson)
 }
 } // namespace
 
+void rebaseScenePaths(nlohmann::json& document, const fs::path& from, const fs::path& to)
+{
+  auto rebase = [&](nlohmann::json* v, std::initializer_list<const char*> keep)
+  {
+    if (!v || !v->is_string())
+    {
+      return;
+    }
+    const std::string s = v->get<std::string>();
+    for (const char* k : keep)
+    {
+      if (s == k)
+      {
+        return;
+      }
+    }
+    fs::path p = s;
+    if (p.is_relative())
+    {
+      p = fs::absolute(from / p).lexically_normal();
+    }
+    *v = (to.empty() ? p : p.lexically_relative(fs::absolute(to).lexically_normal())).generic_string();
+  };
+  auto at = [&](std::initializer_list<const char*> keys) -> nlohmann::json*
+  {
+    nlohmann::json* node = &document;
+    for (const char* k : keys)
+    {
+      if (!node->is_object() || !node->contains(k))
+      {
+        return nullptr;
+      }
+      node = &(*node)[k];
+    }
+    return node;
+  };
+  for (const char* k : { "labels", "label_table", "landmarks", "image" })
+  {
+    rebase(at({ "unit", "segmentation", k }), {});
+  }
+  rebase(at({ "body", "mesh" }), { "builtin" });
+  rebase(at({ "body", "landmarks" }), {});
+  rebase(at({ "fat", "strokes" }), {});
+  rebase(at({ "fat", "no_fat" }), { "default", "none" });
+}
+
 void applySceneSetting(nlohmann::json& document, const std::string& setting, const fs::path& file)
 {
   const auto eq = setting.find('=');
@@ -486,6 +532,11 @@ SceneDescription parseScene(const nlohmann::json& document, const fs::path& file
     fat.strokes = f.file("strokes", true);
     const std::string noFat = f.text("no_fat", "default");
     fat.noFat = noFat == "default" || noFat == "none" ? noFat : f.resolve("no_fat", noFat).string();
+    fat.drawnOn = f.choice("drawn_on", d.body == "builtin" ? "rest" : "model", { "rest", "model" });
+    if (fat.drawnOn == "rest" && d.body != "builtin")
+    {
+      f.fail("drawn_on", "'rest' (the built-in body at rest) needs the built-in body");
+    }
     fat.options = fatOptions;
     fat.options.settle = f.flag("settle", true);
     fat.options.volume.maxVolume = f.number("max_tet_volume_mm3", 0, 0, 1e9);

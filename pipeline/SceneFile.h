@@ -51,6 +51,9 @@ struct SceneFat
 {
   std::filesystem::path strokes;
   std::string noFat = "default"; ///< "default", "none" or a marks file (absolute after reading)
+  /// "rest": the strokes were drawn on the built-in body at rest and are carried onto the model's
+  /// skin; "model": on the model's skin as it is.
+  std::string drawnOn = "rest";
   FatLayerOptions options;       ///< options.settle, the settling material, TetGen's bounds
 };
 
@@ -101,6 +104,12 @@ struct SceneDescription
 /// SceneError (naming `file`) for a malformed setting or a key that goes through a non-object.
 void applySceneSetting(nlohmann::json& document, const std::string& setting,
   const std::filesystem::path& file = "--set");
+
+/// The scene's file names (segmentation, body mesh and landmarks, strokes, marks): each relative
+/// one, taken relative to `from`, made relative to `to` (absolute when `to` is empty). For scenes
+/// written elsewhere than their source (gravida cohort).
+void rebaseScenePaths(nlohmann::json& document, const std::filesystem::path& from,
+  const std::filesystem::path& to);
 
 /// Checks a scene document key by key and fills in the defaults. Throws SceneError naming the
 /// key: unknown keys (with the known ones), wrong types, values out of range, files that do not

@@ -1,6 +1,7 @@
 // The `gravida` command line: one subcommand per job. It only composes library calls.
 #include "BodyCommand.h"
 #include "BuildCommand.h"
+#include "CohortCommand.h"
 #include "ContentHash.h"
 #include "ConvertCommand.h"
 #include "DielectricCommand.h"
@@ -253,6 +254,9 @@ int main(int argc, char** argv)
     "Gravity's posture: standing (down is -z) or supine (down is +y); default: the model's own")
     ->check(CLI::IsMember({ "standing", "supine" }));
   fat->add_flag("--settle", fatJob.options.settle, "Let the layer settle under gravity");
+  fat->add_flag("--strokes-on-rest-body", fatJob.strokesOnRestBody,
+    "The strokes were drawn on the built-in body at rest (gravida body): carry them onto the "
+    "model's skin as it moved (hosting a large uterus, standing), as the default no-fat lines are");
   fat->add_option("--young", fatJob.options.settling.material.youngModulus,
     "Young's modulus of fat, kPa (default 3.25, Samani et al. 2007)");
   fat->add_option("--poisson", fatJob.options.settling.material.poissonRatio,
@@ -278,6 +282,15 @@ int main(int argc, char** argv)
   buildCmd->add_option("--cache", buildCache,
     "Cache folder of the stages' results (default: .gravida-cache beside OUT)");
   buildCmd->add_option("-o,--output", buildOut, "Output folder")->required();
+
+  // cohort
+  auto* cohortCmd = app.add_subcommand("cohort",
+    "Expand a parameter grid over a base scene into one scene per variant, with a Snakefile that "
+    "builds them all (snakemake --cores N, or a cluster profile; docs/cohort.md)");
+  gravida::CohortJob cohortJob;
+  std::string cohortSpec, cohortOut;
+  cohortCmd->add_option("SPEC", cohortSpec, "Cohort spec (JSON)")->required();
+  cohortCmd->add_option("-o,--output", cohortOut, "Output folder")->required();
 
   // reconstruct
   auto* recon = app.add_subcommand(
@@ -484,6 +497,12 @@ int main(int argc, char** argv)
       gravida::TerminalProgress bar(quiet || buildJob.dryRun);
       buildJob.progress = [&bar](const std::string& stage) { return bar.callback(stage); };
       gravida::runBuildJob(buildJob, std::cout);
+    }
+    else if (cohortCmd->parsed())
+    {
+      cohortJob.spec = cohortSpec;
+      cohortJob.outputFolder = cohortOut;
+      gravida::runCohortJob(cohortJob, std::cout);
     }
     else if (recon->parsed())
     {

@@ -11,6 +11,7 @@ PACKAGES=(
   libhdf5-dev hdf5-tools mricron-data
   xvfb xauth libgl1-mesa-dri
   xdotool imagemagick
+  snakemake
 )
 
 missing=()

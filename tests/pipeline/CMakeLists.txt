@@ -49,6 +49,17 @@ target_compile_definitions(gravida_build_tests PRIVATE GRAVIDA_EXE="$<TARGET_FIL
   GRAVIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(gravida_build_tests gravida)
 
+# `gravida cohort`: the example expanded and planned by Snakemake, a refusal, and a small cohort
+# built by Snakemake (a minute): label slow.
+gravida_add_gtest(gravida_cohort_tests
+  SOURCES CohortTest.cxx
+  LIBS gravida_pipeline nlohmann_json::nlohmann_json
+  LABEL slow
+  TIMEOUT 900)
+target_compile_definitions(gravida_cohort_tests PRIVATE GRAVIDA_EXE="$<TARGET_FILE:gravida>"
+  GRAVIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(gravida_cohort_tests gravida)
+
 # `gravida register` on small landmark files (well under a second a run): label unit.
 gravida_add_gtest(gravida_register_tests
   SOURCES RegisterCommandTest.cxx
