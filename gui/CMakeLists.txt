@@ -21,6 +21,7 @@ add_library(gravida_gui
   MainWindow.cxx
   Scene.cxx
   SceneModel.cxx
+  SceneSession.cxx
   SceneObject.cxx
   SliceComposer.cxx
   SliceGeometry.cxx

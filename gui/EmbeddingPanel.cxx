@@ -390,4 +390,20 @@ void EmbeddingPanel::showReport()
   Results->setHtml(html);
 }
 
+double EmbeddingPanel::stature() const
+{
+  return Stature->value();
+}
+
+bool EmbeddingPanel::similarity() const
+{
+  return Similarity->isChecked();
+}
+
+void EmbeddingPanel::setBodyChoice(double statureMm, bool similarity)
+{
+  Stature->setValue(statureMm);
+  Similarity->setChecked(similarity);
+}
+
 } // namespace gravida

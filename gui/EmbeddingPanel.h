@@ -52,6 +52,10 @@ public:
   bool embed();
   /// The last embedded model and its report.
   const std::optional<WomanModel>& model() const { return Model; }
+  /// The built-in body's stature (mm) and the similarity choice, as the controls say.
+  double stature() const;
+  bool similarity() const;
+  void setBodyChoice(double statureMm, bool similarity);
   const EmbeddingReport& report() const { return Report; }
   QTextBrowser* results() const { return Results; }
   void selectUfu(const QString& group, int landmarkSet);

@@ -12,6 +12,8 @@
 #include "FatPanel.h"
 #include "ReconstructionPanel.h"
 #include "VoxelPanel.h"
+#include "SceneSession.h"
+#include "BackgroundJob.h"
 #include "Scene.h"
 #include "SliceView.h"
 #include "ViewGrid.h"
@@ -207,6 +209,30 @@ void MainWindow::buildMenus()
       }
     });
   openFolder->setShortcut(QKeySequence("Ctrl+Shift+O"));
+  QAction* openScene = file->addAction("Open &scene...",
+    this,
+    [this]
+    {
+      const QString f = QFileDialog::getOpenFileName(
+        this, "Open a scene (it is built first; its stages are cached)", QString(), "Scene (*.json)");
+      if (!f.isEmpty())
+      {
+        openPaths({ f.toStdString() });
+      }
+    });
+  openScene->setShortcut(QKeySequence("Ctrl+Alt+O"));
+  QAction* saveSceneAction = file->addAction("Sa&ve scene...",
+    this,
+    [this]
+    {
+      const QString f =
+        QFileDialog::getSaveFileName(this, "Save the session as a scene", "scene.json", "Scene (*.json)");
+      if (!f.isEmpty())
+      {
+        saveScene(f.toStdString());
+      }
+    });
+  saveSceneAction->setShortcut(QKeySequence::Save);
   QAction* phantom = file->addAction("&Generate a phantom...", this, [this] { generatePhantom(); });
   phantom->setShortcut(QKeySequence("Ctrl+G"));
   RecentMenu = file->addMenu("Open &recent");
@@ -404,14 +430,40 @@ void MainWindow::openPaths(const std::vector<std::filesystem::path>& paths)
     return;
   }
   auto result = std::make_shared<LoadedData>();
+  auto scenes = std::make_shared<std::vector<SceneDescription>>();
   const QString title = paths.size() == 1 ? QString::fromStdString(paths[0].filename().string())
                                           : QString("%1 paths").arg(paths.size());
   runJob(
     "opening " + title,
-    [paths, result](const ProgressCallback& progress) { *result = loadPaths(paths, progress); },
-    [this, paths, result]
+    [paths, result, scenes](const ProgressCallback& progress)
+    {
+      // A scene is built first (its stages cached), then what it made is opened.
+      std::vector<std::filesystem::path> open;
+      for (const auto& p : paths)
+      {
+        if (isSceneFile(p))
+        {
+          std::ostringstream log;
+          const auto made = buildSceneForViewing(p, log, progress,
+            [](const std::exception& e) { return dynamic_cast<const JobCancelled*>(&e) != nullptr; });
+          scenes->push_back(readScene(p));
+          open.insert(open.end(), made.begin(), made.end());
+        }
+        else
+        {
+          open.push_back(p);
+        }
+      }
+      *result = loadPaths(open, progress);
+    },
+    [this, paths, result, scenes]
     {
       addLoaded(std::move(*result));
+      for (const auto& s : *scenes)
+      {
+        applySceneToTools(*this, s);
+        OpenedScene = s;
+      }
       renderAll();
       if (std::getenv("GRAVIDA_PROFILE"))
       {
@@ -422,6 +474,21 @@ void MainWindow::openPaths(const std::vector<std::filesystem::path>& paths)
         addRecent(p);
       }
     });
+}
+
+bool MainWindow::saveScene(const std::filesystem::path& file)
+{
+  try
+  {
+    saveSessionScene(*this, OpenedScene, file);
+    statusBar()->showMessage(QString("saved the scene %1").arg(QString::fromStdString(file.string())), 5000);
+    return true;
+  }
+  catch (const std::exception& e)
+  {
+    reportError(e.what());
+    return false;
+  }
 }
 
 void MainWindow::addLoaded(LoadedData data)

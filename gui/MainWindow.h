@@ -5,6 +5,9 @@
 // bar with a cancel button for the job that runs in the background.
 #pragma once
 
+#include "SceneFile.h"
+
+#include <optional>
 #include "BackgroundJob.h"
 #include "DataLoader.h"
 #include "WorkstationArguments.h"
@@ -70,6 +73,12 @@ public:
   void openPaths(const std::vector<std::filesystem::path>& paths);
   /// Adds objects read or computed elsewhere.
   void addLoaded(LoadedData data);
+  /// The scene the session was opened from (File > Open scene, or a scene path), what Save scene
+  /// starts from.
+  const std::optional<SceneDescription>& openedScene() const { return OpenedScene; }
+  void setOpenedScene(std::optional<SceneDescription> scene) { OpenedScene = std::move(scene); }
+  /// File > Save scene: the session as a scene file (SceneSession.h); errors in a dialog.
+  bool saveScene(const std::filesystem::path& file);
 
   /// Runs a library call in the background with the status bar's progress bar and cancel button;
   /// one job at a time (false when one is running). `done` runs on the GUI thread.
@@ -121,6 +130,7 @@ private:
   PosturePanel* Posture = nullptr;
   FatPanel* Fat = nullptr;
   VoxelPanel* Voxels = nullptr;
+  std::optional<SceneDescription> OpenedScene;
   QLabel *LpsLabel = nullptr, *RasLabel = nullptr, *ValueLabel = nullptr, *TissueLabel = nullptr;
   QProgressBar* Progress = nullptr;
   QPushButton* CancelButton = nullptr;

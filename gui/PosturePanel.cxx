@@ -624,4 +624,23 @@ void PosturePanel::showReport()
   Results->setHtml(html);
 }
 
+PostureOptions PosturePanel::controls() const
+{
+  PostureOptions o;
+  o.posture = Posture(PostureChoice->currentData().toInt());
+  o.angleDegrees = Angle->value();
+  o.material.youngModulus = Young->value();
+  o.material.poissonRatio = Poisson->value();
+  o.cellSize = Cell->value();
+  return o;
+}
+
+void PosturePanel::setControls(const PostureOptions& o)
+{
+  PostureChoice->setCurrentIndex(PostureChoice->findData(int(o.posture)));
+  setAngle(o.angleDegrees);
+  setMaterial(o.material.youngModulus, o.material.poissonRatio);
+  setCellSize(o.cellSize);
+}
+
 } // namespace gravida

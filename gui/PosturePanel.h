@@ -48,6 +48,9 @@ public:
   void setAngle(double degrees);
   void setMaterial(double youngKpa, double poisson);
   void setCellSize(double mm);
+  /// The controls (posture, angle, trunk material, lattice cell) as options, and back.
+  PostureOptions controls() const;
+  void setControls(const PostureOptions& options);
 
   /// Runs (or resumes) in the background until the end or pause(); false when it cannot start
   /// (the reason is reported).

@@ -1,5 +1,7 @@
 #include "ReconstructionPanel.h"
 
+#include <cmath>
+
 #include "DataLoader.h"
 #include "LabelHistogram.h"
 #include "MainWindow.h"
@@ -129,6 +131,17 @@ ReconstructionOptions ReconstructionPanel::options() const
 void ReconstructionPanel::setMethod(const QString& method)
 {
   Method->setCurrentText(method);
+}
+
+void ReconstructionPanel::setOptions(const ReconstructionOptions& o)
+{
+  Method->setCurrentText(QString::fromStdString(toString(o.method)));
+  Fit->setCurrentText(o.fit == MlsFit::Plane ? "plane" : "sphere");
+  Adaptive->setChecked(o.adaptiveSupport);
+  Resolution->setValue(o.resolution);
+  Support->setValue(o.support);
+  Neighbours->setValue(o.neighbours);
+  Hole->setValue(std::isfinite(o.holeThreshold) ? o.holeThreshold : Hole->maximum());
 }
 
 std::vector<LabelValue> ReconstructionPanel::selectedLabels() const

@@ -31,6 +31,8 @@ public:
   /// The options as the controls set them (zeros: automatic).
   ReconstructionOptions options() const;
   void setMethod(const QString& method);
+  /// The controls set to these options (a scene opened).
+  void setOptions(const ReconstructionOptions& options);
   /// Tissues ticked (all when none is).
   std::vector<LabelValue> selectedLabels() const;
   void selectOnly(const std::vector<LabelValue>& labels);

@@ -151,6 +151,26 @@ void VoxelPanel::setFrequency(double hz)
   FrequencyMhz->setValue(hz / 1e6);
 }
 
+double VoxelPanel::spacing() const
+{
+  return Spacing->value();
+}
+
+double VoxelPanel::frequency() const
+{
+  return FrequencyMhz->value() * 1e6;
+}
+
+bool VoxelPanel::selfIntersectionCheck() const
+{
+  return SelfCheck->isChecked();
+}
+
+void VoxelPanel::setSelfIntersectionCheck(bool on)
+{
+  SelfCheck->setChecked(on);
+}
+
 void VoxelPanel::updateEstimate()
 {
   if (Model->currentText().isEmpty())

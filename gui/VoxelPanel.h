@@ -44,6 +44,10 @@ public:
   void setSpacing(double mm);
   /// The frequency of the properties shown (Hz).
   void setFrequency(double hz);
+  double spacing() const;
+  double frequency() const; ///< Hz
+  bool selfIntersectionCheck() const;
+  void setSelfIntersectionCheck(bool on);
 
   /// Voxelises the chosen model in the background (false when it cannot start: reported).
   bool voxelize();

@@ -1,5 +1,7 @@
 #include "WorkstationArguments.h"
 
+#include "SceneSession.h"
+
 #include "FileFormat.h"
 #include "IOError.h"
 
@@ -60,9 +62,12 @@ void requireOpenablePath(const std::filesystem::path& path)
   const std::string ext = compoundExtension(path);
   if (ext == ".json")
   {
-    throw IOError(path,
-      "looks like a scene file, and scene files cannot be opened yet: open the data it names "
-      "(a phantom or model folder, images, meshes, landmarks) instead");
+    if (!isSceneFile(path))
+    {
+      throw IOError(path, "is neither a scene file (no \"gravida_scene\") nor a landmark file "
+                          "(.mrk.json)");
+    }
+    readScene(path); // checked key by key: the sentence names the key
   }
 }
 

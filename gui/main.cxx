@@ -1,6 +1,7 @@
 // gravida-workstation: the arguments are checked before Qt starts; with --screenshot or
 // --benchmark-slices the data are read before the window opens, so a file that cannot be read
 // ends the program with one sentence and exit code 1 and no window.
+#include "SceneSession.h"
 #include "DataLoader.h"
 #include "IOError.h"
 #include "MainWindow.h"
@@ -67,11 +68,27 @@ int main(int argc, char** argv)
   }
   const bool batch = args.screenshot || args.benchmarkSlices > 0;
   LoadedData preloaded;
+  std::vector<gravida::SceneDescription> scenes;
   if (batch)
   {
     try
     {
-      preloaded = loadPaths(args.paths);
+      // A scene is built first (its stages cached; the stages' reports go to stderr).
+      std::vector<std::filesystem::path> open;
+      for (const auto& p : args.paths)
+      {
+        if (isSceneFile(p))
+        {
+          const auto made = buildSceneForViewing(p, std::cerr);
+          scenes.push_back(readScene(p));
+          open.insert(open.end(), made.begin(), made.end());
+        }
+        else
+        {
+          open.push_back(p);
+        }
+      }
+      preloaded = loadPaths(open);
     }
     catch (const std::exception& e)
     {
@@ -90,6 +107,11 @@ int main(int argc, char** argv)
   window.setQuiet(batch);
   window.resize(args.width, args.height);
   window.views()->setViewLayout(args.layout);
+  for (const auto& s : scenes)
+  {
+    applySceneToTools(window, s);
+    window.setOpenedScene(s);
+  }
   window.show();
   if (!batch)
   {

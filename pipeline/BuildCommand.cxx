@@ -479,6 +479,10 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
     {
       fs::remove_all(partial, ec);
       log.flush();
+      if (job.rethrow && job.rethrow(e))
+      {
+        throw; // a cancellation, as the caller's progress callback threw it
+      }
       throw std::runtime_error("build: the " + p.stage.name + " stage failed (" +
                                out.string() + " is unchanged): " + e.what());
     }
@@ -510,6 +514,42 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
     result.stages.push_back(p.stage);
   }
   fs::create_directory_symlink(result.model, next / "model");
+  // The stages' reports name the folders they read (the voxel model its model folder, the
+  // reconstruction its label map, ...): OUT's, not the cache's, so that OUT stands on its own. A
+  // report that names one is written anew (a file of its own, not the cache's linked one).
+  for (const auto& p : plan)
+  {
+    for (const auto& e : fs::directory_iterator(next / p.stage.name))
+    {
+      if (e.path().extension() != ".json" || !e.is_regular_file())
+      {
+        continue;
+      }
+      std::ifstream in(e.path());
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      in.close();
+      bool changed = false;
+      for (const auto& q : plan)
+      {
+        const std::string from = q.stage.cacheFolder.string(), to = (out / q.stage.name).string();
+        for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+        {
+          text.replace(at, from.size(), to);
+          changed = true;
+        }
+      }
+      if (changed)
+      {
+        fs::remove(e.path());
+        std::ofstream rewritten(e.path());
+        rewritten << text;
+        if (!rewritten)
+        {
+          throw IOError(e.path(), "cannot be written");
+        }
+      }
+    }
+  }
   result.seconds = since(start);
   log << "[" << std::setw(7) << std::right << fixed(result.seconds, 1) << " s] built " << out.string()
       << " (the model: " << (out / "model").string() << " -> " << result.model << ")" << std::left

@@ -37,6 +37,9 @@ struct BuildJob
   bool dryRun = false;
   /// A progress callback per stage (the terminal's bar); empty: none.
   std::function<ProgressCallback(const std::string& stage)> progress;
+  /// Exceptions a stage throws that pass through as they are (the workstation's cancellation,
+  /// thrown from its progress callback); the others are reported as the stage's failure.
+  std::function<bool(const std::exception&)> rethrow;
 };
 
 struct BuildStage

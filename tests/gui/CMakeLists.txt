@@ -55,6 +55,12 @@ gravida_add_gui_test(gravida_workstation_voxel_tests SOURCES VoxelGuiTest.cxx LA
 target_include_directories(gravida_workstation_voxel_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/tests/filters/deformation)
 
+# Scene files: the session saved and the tools opened back; a scene opened is built (the 8-week
+# phantom with its exact surfaces, half a minute) and shown.
+gravida_add_gui_test(gravida_workstation_scene_tests SOURCES SceneGuiTest.cxx LABEL gui TIMEOUT 600)
+target_include_directories(gravida_workstation_scene_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/tests/filters/deformation)
+
 # The fat tool: a pick in 3-D, strokes, undo, the layer in the background (seconds).
 gravida_add_gui_test(gravida_workstation_fat_tests SOURCES FatGuiTest.cxx LABEL gui TIMEOUT 300)
 target_include_directories(gravida_workstation_fat_tests PRIVATE

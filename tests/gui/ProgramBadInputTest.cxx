@@ -45,13 +45,21 @@ TEST(WorkstationBadInput, AnUnreadableFileIsNamedAndNothingIsWritten)
   EXPECT_NE(g.err.find("garbage.vtp"), std::string::npos) << g.err;
 }
 
-TEST(WorkstationBadInput, SceneFilesAndBadArgumentsAreRefused)
+TEST(WorkstationBadInput, BadScenesOtherJsonAndBadArgumentsAreRefused)
 {
+  // JSON that is no scene (no "gravida_scene"), and a scene with a key it does not know: the file
+  // and the key named, exit 1, no picture, before anything is built.
   std::ofstream(scratch("model.json")) << "{ \"unit\": {} }";
   auto r =
     workstation(scratch("model.json").string() + " --screenshot " + scratch("s.png").string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("scene file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("model.json: is neither a scene file"), std::string::npos) << r.err;
+  std::ofstream(scratch("scene.json"))
+    << R"({"gravida_scene": 1, "unit": {"phantom": {"ga_weeks": 13}}, "voxels": {"size": 2}})";
+  r = workstation(scratch("scene.json").string() + " --screenshot " + scratch("s.png").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("scene.json: voxels.size: is not a key of voxels"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(scratch("s.png")));
   r = workstation("--size 1600");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
