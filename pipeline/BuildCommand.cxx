@@ -1,5 +1,7 @@
 #include "BuildCommand.h"
 
+#include "BuildReport.h"
+
 #include "ContentHash.h"
 #include "EmbedCommand.h"
 #include "FatCommand.h"
@@ -566,6 +568,7 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
   doc["cache"] = result.cache.string();
   doc["seconds"] = result.seconds;
   writeJsonReport(next / "build.json", doc);
+  writeBuildReport(next, doc, result.scene);
   {
     // The stages wrote into their temporary folders: the log names the folders they became.
     std::string text = tee.text;

@@ -2,6 +2,7 @@
 add_library(gravida_pipeline
   BodyCommand.cxx
   BuildCommand.cxx
+  BuildReport.cxx
   CohortCommand.cxx
   ContentHash.cxx
   ConvertCommand.cxx

@@ -8,7 +8,7 @@ PACKAGES=(
   libvtk9-dev libvtk9-qt-dev libinsighttoolkit5-dev libeigen3-dev libtet1.5-dev
   qtbase5-dev libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev
   nlohmann-json3-dev libcli11-dev libcgal-dev libgdcm-dev zlib1g-dev
-  libhdf5-dev hdf5-tools mricron-data
+  libhdf5-dev hdf5-tools mricron-data chromium
   xvfb xauth libgl1-mesa-dri
   xdotool imagemagick
   snakemake

@@ -35,3 +35,8 @@ target_include_directories(gravida_fat_layer_benchmark PRIVATE ${PROJECT_SOURCE_
 target_link_libraries(gravida_fat_layer_benchmark PRIVATE gravida_filters)
 gravida_target_warnings(gravida_fat_layer_benchmark)
 vtk_module_autoinit(TARGETS gravida_fat_layer_benchmark MODULES ${VTK_LIBRARIES})
+add_executable(gravida_build_benchmark BuildBenchmark.cxx)
+target_link_libraries(gravida_build_benchmark PRIVATE gravida_pipeline)
+target_compile_definitions(gravida_build_benchmark PRIVATE GRAVIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gravida_target_warnings(gravida_build_benchmark)
+vtk_module_autoinit(TARGETS gravida_build_benchmark MODULES ${VTK_LIBRARIES})

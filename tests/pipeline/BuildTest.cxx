@@ -47,7 +47,17 @@ std::string statuses(const fs::path& out)
 
 std::string build(const fs::path& out, const std::string& extra = "")
 {
-  return "build " + Scene + " --set outputs.pictures=false " + extra + " -o " + out.string();
+  return "build " + Scene + " " + extra + " -o " + out.string();
+}
+
+std::size_t count(const std::string& text, const std::string& what)
+{
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+  {
+    ++n;
+  }
+  return n;
 }
 } // namespace
 
@@ -58,7 +68,7 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   fs::create_directories(dir);
   const fs::path out = dir / "m13";
 
-  // From an empty cache: every stage runs.
+  // From an empty cache: every stage runs (with the pictures: the tests run under Xvfb).
   auto r = gravidaRun(build(out));
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   EXPECT_EQ(statuses(out), "phantom:ran reconstruct:ran embed:ran voxelize:ran ");
@@ -74,7 +84,22 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   EXPECT_EQ(slurp(out / "log.txt").find(".partial-"), std::string::npos); // the final paths
   const auto doc = nlohmann::json::parse(slurp(out / "build.json"));
   EXPECT_EQ(doc["options"]["voxels"]["spacing_mm"], 2);
-  EXPECT_EQ(doc["options"]["outputs"]["pictures"], false);
+
+  // The validation report: one file, its pictures inline, its checks; headless Chromium draws it
+  // with every picture (the page counts the pictures it could draw once loaded).
+  const std::string report = slurp(out / "report.html");
+  EXPECT_NE(report.find("checks passed"), std::string::npos);
+  EXPECT_NE(report.find("the uterine wall mesh is closed"), std::string::npos);
+  EXPECT_NE(report.find("the unit lies inside the body"), std::string::npos);
+  EXPECT_NE(report.find("crown-rump length"), std::string::npos);
+  const std::size_t pictures = count(report, "<img ");
+  EXPECT_GE(pictures, 3u); // the voxel model's slices at least; embed.png with a display
+  const auto dom = runCommand("chromium --headless --no-sandbox --disable-gpu --virtual-time-budget=5000 "
+                              "--dump-dom file://" + (out / "report.html").string());
+  ASSERT_EQ(dom.code, 0) << dom.err;
+  const std::string drawn = std::to_string(pictures) + "/" + std::to_string(pictures);
+  EXPECT_NE(dom.out.find("data-pictures=\"" + drawn + "\""), std::string::npos)
+    << dom.out.substr(0, 400);
 
   // Only the voxel size changed: only the voxelisation runs.
   r = gravidaRun(build(out, "--set voxels.spacing_mm=4"));
