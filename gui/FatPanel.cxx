@@ -1,5 +1,7 @@
 #include "FatPanel.h"
 
+#include <vtkPolyData.h>
+
 #include "BackgroundJob.h"
 #include "DataLoader.h"
 #include "DefaultFatMarks.h"
@@ -25,6 +27,7 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -119,6 +122,8 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
   PostureChoice->addItem("supine", int(Posture::Supine));
   Settle = new QCheckBox("settle under gravity", this);
   Settle->setChecked(true);
+  ShowTetrahedra = new QCheckBox("show the tetrahedra in 3-D", this);
+  ShowTetrahedra->setEnabled(false);
   for (auto* c : { Body, NoFat, ToolChoice, PostureChoice })
   {
     c->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
@@ -132,6 +137,7 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
   form->addRow("", Brush);
   form->addRow("Gravity", PostureChoice);
   form->addRow("", Settle);
+  form->addRow("", ShowTetrahedra);
   layout->addLayout(form);
   // Two buttons a row: the tool dock is narrow.
   auto* buttons = new QGridLayout;
@@ -221,46 +227,39 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
         setNoFat(NoFat->currentData().toString());
       }
     });
+  // A file chosen, then written (errors in a dialog).
+  auto saveAs = [this](const char* title, const char* name, std::function<void(const std::string&)> write)
+  {
+    const QString file = QFileDialog::getSaveFileName(this, title, name, "JSON (*.json)");
+    if (file.isEmpty())
+    {
+      return;
+    }
+    try
+    {
+      write(file.toStdString());
+    }
+    catch (const std::exception& e)
+    {
+      Window->reportError(e.what());
+    }
+  };
   connect(SaveStrokesButton,
     &QPushButton::clicked,
     this,
-    [this]
-    {
-      const QString file =
-        QFileDialog::getSaveFileName(this, "Save the strokes", "strokes.json", "JSON (*.json)");
-      if (file.isEmpty())
-      {
-        return;
-      }
-      try
-      {
-        writeFatStrokes(file.toStdString(), Strokes);
-      }
-      catch (const std::exception& e)
-      {
-        Window->reportError(e.what());
-      }
-    });
+    [this, saveAs]
+    { saveAs("Save the strokes", "strokes.json", [this](const std::string& f) { writeFatStrokes(f, Strokes); }); });
   connect(SaveMarksButton,
     &QPushButton::clicked,
     this,
-    [this]
+    [this, saveAs]
     {
-      const QString file =
-        QFileDialog::getSaveFileName(this, "Save the no-fat marks", "marks.json", "JSON (*.json)");
-      if (file.isEmpty())
-      {
-        return;
-      }
-      try
-      {
-        startSculpture();
-        writeNoFatMarks(file.toStdString(), marks());
-      }
-      catch (const std::exception& e)
-      {
-        Window->reportError(e.what());
-      }
+      saveAs("Save the no-fat marks", "marks.json",
+        [this](const std::string& f)
+        {
+          startSculpture();
+          writeNoFatMarks(f, marks());
+        });
     });
   connect(LoadStrokesButton,
     &QPushButton::clicked,
@@ -293,6 +292,7 @@ FatPanel::FatPanel(Scene* scene, VolumeView* view, MainWindow* window)
       }
     });
   connect(BuildButton, &QPushButton::clicked, this, [this] { buildLayer(Settle->isChecked()); });
+  connect(ShowTetrahedra, &QCheckBox::toggled, this, [this](bool on) { showTetrahedra(on); });
   connect(scene, &Scene::objectsAdded, this, &FatPanel::syncChoices);
   connect(scene, &Scene::objectRemoved, this, &FatPanel::syncChoices);
   syncChoices();
@@ -302,30 +302,12 @@ FatPanel::~FatPanel() = default;
 
 QStringList FatPanel::bodyGroups() const
 {
-  QStringList out;
-  for (const auto& g : sceneModelGroups(*TheScene))
-  {
-    out << QString::fromStdString(g);
-  }
-  return out;
+  return sceneModelGroupList(*TheScene);
 }
 
 void FatPanel::syncChoices()
 {
-  const QString current = Body->currentText();
-  Body->blockSignals(true);
-  Body->clear();
-  Body->addItems(bodyGroups());
-  if (Body->findText(current) >= 0)
-  {
-    Body->setCurrentText(current);
-  }
-  else if (Body->count() > 0)
-  {
-    Body->setCurrentIndex(Body->count() - 1);
-  }
-  Body->blockSignals(false);
-  if (Body->currentText() != current)
+  if (refillChoices(Body, bodyGroups()))
   {
     leaveBody();
   }
@@ -670,6 +652,42 @@ void FatPanel::clearStrokes()
   finishEdit("cleared");
 }
 
+void FatPanel::showTetrahedra(bool show)
+{
+  if (ShowTetrahedra->isChecked() != show)
+  {
+    ShowTetrahedra->setChecked(show); // comes back here
+    return;
+  }
+  if (TetrahedraId >= 0)
+  {
+    TheScene->remove(TetrahedraId);
+    TetrahedraId = -1;
+  }
+  if (!show || !Result || Result->volume.tetrahedra.empty())
+  {
+    return;
+  }
+  // Every face of every tetrahedron (shared faces twice: drawn as edges, that is the same).
+  TriangleMesh faces;
+  faces.points = Result->points;
+  for (const auto& t : Result->volume.tetrahedra)
+  {
+    faces.triangles.push_back({ t[0], t[1], t[2] });
+    faces.triangles.push_back({ t[0], t[1], t[3] });
+    faces.triangles.push_back({ t[0], t[2], t[3] });
+    faces.triangles.push_back({ t[1], t[2], t[3] });
+  }
+  auto o = makeMeshObject("fat tetrahedra", MeshRole::Other, std::move(faces), Group + "/fat");
+  o->display = o->polyData; // every edge, not a clustering of them
+  o->wireframe = true;
+  o->outline = false;
+  o->opacity = 0.6;
+  o->color = { 0.85, 0.65, 0.1 };
+  TheScene->add({ o });
+  TetrahedraId = o->id;
+}
+
 const TriangleMesh* FatPanel::sculpted() const
 {
   return Sculpture ? &Sculpture->sculpted() : nullptr;
@@ -804,6 +822,8 @@ bool FatPanel::buildLayer(bool settle)
         text += QString("<p>warning: %1</p>").arg(QString::fromStdString(w).toHtmlEscaped());
       }
       Results->setHtml(text);
+      ShowTetrahedra->setEnabled(true);
+      showTetrahedra(ShowTetrahedra->isChecked()); // the new layer's
       showStatus("layer built");
       emit built(true);
     });

@@ -94,6 +94,10 @@ public:
   /// Runs the fat stage in the background (false when it cannot start; the reason is reported).
   bool buildLayer(bool settle);
   const std::optional<FatLayerResult>& result() const { return Result; }
+  /// The built layer's tetrahedra in the 3-D view, as their edges (object "fat tetrahedra" in
+  /// group/fat; no outlines on the slices).
+  void showTetrahedra(bool show);
+  int tetrahedraObjectId() const { return TetrahedraId; }
   QTextBrowser* results() const { return Results; }
 
 signals:
@@ -116,7 +120,7 @@ private:
   MainWindow* Window;
   QComboBox *Body, *NoFat, *PostureChoice, *ToolChoice;
   QDoubleSpinBox *Radius, *Depth;
-  QCheckBox *Brush, *Settle;
+  QCheckBox *Brush, *Settle, *ShowTetrahedra;
   QPushButton *UndoButton, *RedoButton, *ClearButton, *SaveStrokesButton, *LoadStrokesButton,
     *SaveMarksButton, *BuildButton;
   QLabel* Status;
@@ -124,7 +128,7 @@ private:
   QTimer* Redraw;
 
   std::string Group;
-  int BodyId = -1, LayerId = -1, OriginalId = -1;
+  int BodyId = -1, LayerId = -1, OriginalId = -1, TetrahedraId = -1;
   TriangleMesh Original;
   std::unique_ptr<FatSculpture> Sculpture;
   QString Source = "default";

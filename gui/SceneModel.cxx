@@ -2,6 +2,8 @@
 
 #include "Scene.h"
 
+#include <QComboBox>
+
 #include <set>
 
 namespace gravida
@@ -87,6 +89,27 @@ std::vector<std::string> sceneModelGroups(const Scene& scene)
     }
   }
   return { groups.begin(), groups.end() };
+}
+
+QStringList sceneModelGroupList(const Scene& scene)
+{
+  QStringList out;
+  for (const auto& g : sceneModelGroups(scene))
+  {
+    out << QString::fromStdString(g);
+  }
+  return out;
+}
+
+bool refillChoices(QComboBox* box, const QStringList& items)
+{
+  const QString current = box->currentText();
+  const bool blocked = box->blockSignals(true);
+  box->clear();
+  box->addItems(items);
+  box->setCurrentIndex(box->findText(current) >= 0 ? box->findText(current) : box->count() - 1);
+  box->blockSignals(blocked);
+  return box->currentText() != current;
 }
 
 } // namespace gravida

@@ -6,8 +6,12 @@
 
 #include "WomanModel.h"
 
+#include <QStringList>
+
 #include <string>
 #include <vector>
+
+class QComboBox;
 
 namespace gravida
 {
@@ -33,5 +37,10 @@ WomanModel sceneModel(const Scene& scene, const std::string& group, SceneModelId
 
 /// The groups of the scene holding a body mesh (the models).
 std::vector<std::string> sceneModelGroups(const Scene& scene);
+QStringList sceneModelGroupList(const Scene& scene);
+
+/// Refills a tool's choice of model with `items` without its signals: the current one kept when it
+/// is still there, else the last (the newest). True when the current item changed.
+bool refillChoices(QComboBox* box, const QStringList& items);
 
 } // namespace gravida

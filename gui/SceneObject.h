@@ -78,6 +78,7 @@ struct SceneObject
   /// cut the full mesh.
   vtkSmartPointer<vtkPolyData> display;
   bool outline = true; ///< its outline is drawn on the slices
+  bool wireframe = false; ///< drawn as its edges in 3-D (the fat layer's tetrahedra)
   /// A rigid motion the 3-D view applies to the mesh while a simulation moves it live; the slices
   /// show the mesh without it until the motion is baked into the points (Identity otherwise).
   Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();

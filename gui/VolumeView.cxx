@@ -250,7 +250,9 @@ void VolumeView::syncActor(int id)
     actor->GetProperty()->SetOpacity(o->opacity);
     actor->GetProperty()->SetSpecular(0.15);
     actor->GetProperty()->SetSpecularPower(20);
-    actor->GetProperty()->SetBackfaceCulling(o->opacity < 1);
+    actor->GetProperty()->SetBackfaceCulling(o->opacity < 1 && !o->wireframe);
+    actor->GetProperty()->SetRepresentation(o->wireframe ? VTK_WIREFRAME : VTK_SURFACE);
+    actor->GetProperty()->SetLighting(!o->wireframe);
   }
   else
   {

@@ -117,22 +117,12 @@ VoxelPanel::~VoxelPanel() = default;
 
 QStringList VoxelPanel::modelGroups() const
 {
-  QStringList out;
-  for (const auto& g : sceneModelGroups(*TheScene))
-  {
-    out << QString::fromStdString(g);
-  }
-  return out;
+  return sceneModelGroupList(*TheScene);
 }
 
 void VoxelPanel::syncChoices()
 {
-  const QString current = Model->currentText();
-  Model->blockSignals(true);
-  Model->clear();
-  Model->addItems(modelGroups());
-  Model->setCurrentIndex(Model->findText(current) >= 0 ? Model->findText(current) : Model->count() - 1);
-  Model->blockSignals(false);
+  refillChoices(Model, modelGroups());
   updateEstimate();
 }
 

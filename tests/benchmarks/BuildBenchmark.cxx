@@ -90,6 +90,8 @@ int main(int argc, char** argv)
   catch (const std::exception& e)
   {
     std::fprintf(stderr, "gravida_build_benchmark: %s\n", e.what());
+    std::error_code ec;
+    fs::remove_all(dir, ec);
     return 1;
   }
 }

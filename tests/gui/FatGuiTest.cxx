@@ -191,6 +191,15 @@ TEST(FatTool, PicksBrushesUndoesAndBuildsTheLayer)
   }
   EXPECT_TRUE(shown);
   EXPECT_FALSE(panel->results()->toPlainText().isEmpty());
+  // On request, the tetrahedra themselves: four faces each, drawn as edges, no slice outlines.
+  panel->showTetrahedra(true);
+  const auto tets = window.scene()->find(panel->tetrahedraObjectId());
+  ASSERT_TRUE(tets && tets->mesh);
+  EXPECT_EQ(tets->mesh->triangles.size(), 4 * r.volume.tetrahedra.size());
+  EXPECT_TRUE(tets->wireframe);
+  EXPECT_FALSE(tets->outline);
+  panel->showTetrahedra(false);
+  EXPECT_FALSE(window.scene()->find(tets->id));
 
   // The voxel tool takes the scene's model with its layer: the fat's voxels hold the tetrahedra's
   // volume within a tenth of a voxel layer over the layer's surface (the voxel model's own bound:
