@@ -441,8 +441,12 @@ FatPanel::Edits FatPanel::edits() const
 
 void FatPanel::restore(const std::string& group, const Edits& e)
 {
-  if (!group.empty() && Body->currentText().toStdString() != group &&
-      Body->findText(QString::fromStdString(group)) >= 0)
+  if (!group.empty() && Body->findText(QString::fromStdString(group)) < 0)
+  {
+    showStatus(QString("the body of that edit (%1) is no longer open").arg(QString::fromStdString(group)));
+    return; // its body was closed: nothing to put back (not on another body)
+  }
+  if (!group.empty() && Body->currentText().toStdString() != group)
   {
     selectBody(QString::fromStdString(group));
   }

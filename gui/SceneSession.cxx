@@ -205,16 +205,32 @@ nlohmann::json sessionScene(const MainWindow& w,
     doc["voxels"]["spacing_mm"] = w.voxelPanel()->spacing();
     doc["voxels"]["self_intersection_check"] = w.voxelPanel()->selfIntersectionCheck();
   }
-  doc["frequencies_hz"] = { w.voxelPanel()->frequency() };
+  // The tool shows one frequency: it replaces the first of the scene's, the others stay.
+  if (doc.contains("frequencies_hz") && doc["frequencies_hz"].is_array() && !doc["frequencies_hz"].empty())
+  {
+    doc["frequencies_hz"][0] = w.voxelPanel()->frequency();
+  }
+  else
+  {
+    doc["frequencies_hz"] = { w.voxelPanel()->frequency() };
+  }
 
   // The fat tool's strokes, beside the scene, on the skin they were drawn on.
   const FatPanel* fat = w.fatPanel();
+  std::vector<fs::path> written;
   if (!fat->strokes().empty())
   {
     const fs::path strokes = dir / (file.stem().string() + ".strokes.json");
     writeFatStrokes(strokes, fat->strokes());
-    nlohmann::json f = { { "strokes", strokes.filename().string() }, { "drawn_on", "model" },
-      { "settle", true } };
+    written.push_back(strokes);
+    // Over the opened scene's layer settings (settling, TetGen's bounds), the tool's strokes.
+    nlohmann::json f = doc.contains("fat") && doc["fat"].is_object() ? doc["fat"] : nlohmann::json::object();
+    f["strokes"] = strokes.filename().string();
+    f["drawn_on"] = "model";
+    if (!f.contains("settle"))
+    {
+      f["settle"] = true;
+    }
     const FatPanel::Edits e = fat->edits();
     if ((e.source == "default" || e.source == "none") && e.painted.empty())
     {
@@ -224,11 +240,24 @@ nlohmann::json sessionScene(const MainWindow& w,
     {
       const fs::path marks = dir / (file.stem().string() + ".marks.json");
       writeNoFatMarks(marks, fat->marks());
+      written.push_back(marks);
       f["no_fat"] = marks.filename().string();
     }
     doc["fat"] = f;
   }
-  parseScene(doc, file); // what is written builds
+  try
+  {
+    parseScene(doc, file); // what is written builds
+  }
+  catch (...)
+  {
+    for (const auto& f : written)
+    {
+      std::error_code ec;
+      fs::remove(f, ec);
+    }
+    throw;
+  }
   return doc;
 }
 

@@ -45,7 +45,7 @@ VoxelPanel::VoxelPanel(Scene* scene, MainWindow* window)
   Spacing->setSuffix(" mm");
   FrequencyMhz = new QDoubleSpinBox(this);
   FrequencyMhz->setRange(1e-5, 1e4); // 10 Hz - 10 GHz, Gabriel's range
-  FrequencyMhz->setDecimals(3);
+  FrequencyMhz->setDecimals(6); // 10 Hz is 0.00001 MHz
   FrequencyMhz->setValue(64);
   FrequencyMhz->setSuffix(" MHz");
   SelfCheck = new QCheckBox("check self-crossings", this);

@@ -7,6 +7,7 @@
 #include "FatCommand.h"
 #include "IOError.h"
 #include "JsonReport.h"
+#include "LabelTableIO.h"
 #include "PhantomCommand.h"
 #include "ReconstructCommand.h"
 #include "SimulateCommand.h"
@@ -14,7 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <chrono>
+#include <cstdlib>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -95,7 +98,10 @@ std::vector<StagePlan> planStages(const SceneDescription& d)
 {
   std::vector<StagePlan> plan;
   const nlohmann::json& doc = d.document;
-  const bool pictures = d.pictures;
+  // Pictures are drawn with a display only: what the stages will make is in their keys (a build
+  // without X does not leave picture-less stages under the pictures' keys).
+  const char* display = std::getenv("DISPLAY");
+  const bool pictures = d.pictures && display && *display;
   auto add = [&](StagePlan p) -> int
   {
     plan.push_back(std::move(p));
@@ -145,9 +151,10 @@ std::vector<StagePlan> planStages(const SceneDescription& d)
       labels = d.segmentation->labels;
       table = d.segmentation->labelTable;
       files.push_back(*labels);
-      if (table)
+      // The table it names, else the one beside the label map that the reconstruction reads.
+      if (const auto t = table ? table : labelTableBeside(*labels))
       {
-        files.push_back(*table);
+        files.push_back(*t);
       }
     }
     else
@@ -167,7 +174,8 @@ std::vector<StagePlan> planStages(const SceneDescription& d)
       job.outputFolder = out;
       runReconstructJob(job, log, progress);
     };
-    ufu = keyed(std::move(p), { { "unit", part(doc, "unit") }, { "reconstruction", part(doc, "reconstruction") } }, files);
+    // The label map by its contents (hashed with the files), not by how its path is spelled.
+    ufu = keyed(std::move(p), { { "reconstruction", part(doc, "reconstruction") } }, files);
   }
 
   // embed
@@ -339,7 +347,30 @@ std::vector<StagePlan> planStages(const SceneDescription& d)
   return plan;
 }
 
-/// Folders left by builds that were stopped: NAME.partial-PID whose process is gone.
+std::string hostName()
+{
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0 || !*host)
+  {
+    return "host";
+  }
+  std::string h = host;
+  for (char& c : h)
+  {
+    c = std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  }
+  return h;
+}
+
+/// ".partial-HOST-PID": a build's temporary names; a shared cache's builds on other hosts (a
+/// cluster) have other names and are never taken for stale.
+std::string partialSuffix()
+{
+  return ".partial-" + hostName() + "-" + std::to_string(::getpid());
+}
+
+/// Folders left by builds of this host that were stopped: NAME.partial-HOST-PID whose process is
+/// gone.
 void removeStalePartials(const fs::path& dir, const std::string& prefix)
 {
   std::error_code ec;
@@ -350,12 +381,13 @@ void removeStalePartials(const fs::path& dir, const std::string& prefix)
   for (const auto& e : fs::directory_iterator(dir, ec))
   {
     const std::string name = e.path().filename().string();
-    const auto at = name.rfind(".partial-");
+    const std::string mine = ".partial-" + hostName() + "-";
+    const auto at = name.rfind(mine);
     if (at == std::string::npos || name.rfind(prefix, 0) != 0)
     {
       continue;
     }
-    const long pid = std::strtol(name.c_str() + at + 9, nullptr, 10);
+    const long pid = std::strtol(name.c_str() + at + mine.size(), nullptr, 10);
     if (pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH)
     {
       fs::remove_all(e.path(), ec);
@@ -390,10 +422,8 @@ void linkTree(const fs::path& from, const fs::path& to)
   }
 }
 
-std::string partialSuffix()
-{
-  return ".partial-" + std::to_string(::getpid());
-}
+/// A build's OUT: its marker (Snakemake removes a rule's outputs, build.json, before it reruns).
+constexpr const char* BuildMarker = ".gravida-build";
 } // namespace
 
 BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
@@ -409,6 +439,7 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
   {
     out = out.parent_path();
   }
+  out = fs::weakly_canonical(out); // an OUT that is a link: the folder it names is replaced
   std::error_code ec;
   if (fs::exists(out, ec))
   {
@@ -416,7 +447,8 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
     {
       throw IOError(out, "exists and is not a folder");
     }
-    if (!fs::is_empty(out, ec) && !fs::exists(out / "build.json", ec))
+    if (!fs::is_empty(out, ec) && !fs::exists(out / "build.json", ec) &&
+        !fs::exists(out / BuildMarker, ec))
     {
       throw IOError(out, "exists and is not a gravida build folder (no build.json): give another "
                          "-o, or empty it");
@@ -424,6 +456,11 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
   }
   result.cache = job.cacheFolder ? fs::absolute(*job.cacheFolder).lexically_normal()
                                  : out.parent_path() / ".gravida-cache";
+  if (const auto rel = result.cache.lexically_relative(out); !rel.empty() && *rel.begin() != "..")
+  {
+    throw IOError(result.cache, "is inside the output folder, which every build replaces: put the "
+                                "cache elsewhere");
+  }
   std::vector<StagePlan> plan = planStages(result.scene);
   for (auto& p : plan)
   {
@@ -473,9 +510,12 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
     fs::remove_all(partial, ec);
     fs::create_directories(partial); // the stage's folder from its start (a stopped build shows it)
     const auto t = std::chrono::steady_clock::now();
+    std::ios state(nullptr);
+    state.copyfmt(log); // a stage's std::fixed does not reach the next one
     try
     {
       p.run(partial, inputs, log, job.progress ? job.progress(p.stage.name) : ProgressCallback{});
+      log.copyfmt(state);
     }
     catch (const std::exception& e)
     {
@@ -492,6 +532,13 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
     fs::rename(partial, p.stage.cacheFolder, ec);
     if (ec)
     {
+      std::error_code exists;
+      if (!fs::is_directory(p.stage.cacheFolder, exists))
+      {
+        fs::remove_all(partial, exists);
+        throw IOError(p.stage.cacheFolder, "the " + p.stage.name + " stage's result cannot be kept (" +
+                                             ec.message() + ")");
+      }
       // Another build made the same stage meanwhile: the same key, the same result.
       fs::remove_all(partial, ec);
     }
@@ -503,6 +550,20 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
   const fs::path next = out.parent_path() / ("." + out.filename().string() + partialSuffix());
   fs::remove_all(next, ec);
   fs::create_directories(next);
+  struct RemoveUnlessDone // a failed assembly leaves no half OUT behind
+  {
+    fs::path folder;
+    bool done = false;
+    ~RemoveUnlessDone()
+    {
+      std::error_code e;
+      if (!done)
+      {
+        fs::remove_all(folder, e);
+      }
+    }
+  } guard{ next };
+  std::ofstream(next / BuildMarker) << "a gravida build's folder (gravida build replaces it whole)\n";
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& p : plan)
   {
@@ -591,15 +652,27 @@ BuildResult runBuildJob(const BuildJob& job, std::ostream& terminal)
   {
     if (::renameat2(AT_FDCWD, next.c_str(), AT_FDCWD, out.c_str(), RENAME_EXCHANGE) != 0)
     {
-      const std::string why = std::strerror(errno);
-      fs::remove_all(next, ec);
-      throw IOError(out, "cannot be replaced (" + why + ")");
+      const int why = errno;
+      if (why != EINVAL && why != ENOSYS && why != EOPNOTSUPP)
+      {
+        throw IOError(out, std::string("cannot be replaced (") + std::strerror(why) + ")");
+      }
+      // A file system without the exchange (NFS, Lustre): the old OUT aside, the new one in; a
+      // stop between the two renames leaves the old one beside, removed by the next build.
+      const fs::path old = out.parent_path() / ("." + out.filename().string() + ".old" + partialSuffix());
+      fs::rename(out, old);
+      fs::rename(next, out);
+      guard.done = true;
+      fs::remove_all(old, ec);
+      return result;
     }
+    guard.done = true;
     fs::remove_all(next, ec); // the previous build, now under the temporary name
   }
   else
   {
     fs::rename(next, out);
+    guard.done = true;
   }
   return result;
 }

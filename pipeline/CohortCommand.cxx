@@ -146,7 +146,11 @@ std::vector<CohortVariant> runCohortJob(const CohortJob& job, std::ostream& log)
   // The product of the grid, first key slowest.
   std::vector<CohortVariant> variants;
   std::vector<std::size_t> index(grid.size(), 0);
-  const std::string prefix = spec.value("name", baseFile.stem().string());
+  if (spec.contains("name") && !spec["name"].is_string())
+  {
+    throw SceneError(specFile, "name", "must be a string (the variants' names start with it)");
+  }
+  const std::string prefix = token("name", nlohmann::json(spec.value("name", baseFile.stem().string())));
   std::set<std::string> names;
   for (;;)
   {
@@ -210,7 +214,13 @@ std::vector<CohortVariant> runCohortJob(const CohortJob& job, std::ostream& log)
   fs::create_directories(scenes);
   for (const auto& [file, doc] : documents)
   {
-    writeText(file, doc.dump(2) + "\n");
+    const std::string text = doc.dump(2) + "\n";
+    std::ifstream old(file);
+    const std::string before((std::istreambuf_iterator<char>(old)), std::istreambuf_iterator<char>());
+    if (before != text) // an unchanged variant keeps its time: Snakemake does not rebuild it
+    {
+      writeText(file, text);
+    }
   }
   fs::path program = job.program;
   if (program.empty())
@@ -246,7 +256,7 @@ std::vector<CohortVariant> runCohortJob(const CohortJob& job, std::ostream& log)
     "    log: \"logs/{model}.log\"\n"
     "    threads: config.get(\"threads\", 2)\n"
     "    resources: mem_mb=config.get(\"mem_mb\", 8000)\n"
-    "    shell: \"OMP_NUM_THREADS={threads} {config[gravida]} -q build {input} -o models/{wildcards.model} > {log} 2>&1\"\n");
+    "    shell: \"OMP_NUM_THREADS={threads} {config[gravida]:q} -q build {input:q} -o models/{wildcards.model} > {log:q} 2>&1\"\n");
   log << "cohort: " << variants.size() << " variants of " << baseFile.filename().string() << " in "
       << scenes.string() << "\n";
   for (const auto& v : variants)

@@ -226,4 +226,12 @@ TEST(FatTool, PicksBrushesUndoesAndBuildsTheLayer)
     }
   }
   EXPECT_TRUE(found);
+
+  // The body closed: its fat edits are not put back on another body (there is none left here).
+  const std::size_t strokesBefore = panel->strokes().size();
+  window.scene()->remove(id);
+  EXPECT_FALSE(panel->bodyGroups().contains(group));
+  undo->undo();
+  undo->redo();
+  EXPECT_TRUE(panel->strokes().empty()) << strokesBefore;
 }

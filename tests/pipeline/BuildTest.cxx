@@ -84,6 +84,11 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   EXPECT_EQ(slurp(out / "log.txt").find(".partial-"), std::string::npos); // the final paths
   const auto doc = nlohmann::json::parse(slurp(out / "build.json"));
   EXPECT_EQ(doc["options"]["voxels"]["spacing_mm"], 2);
+  // OUT stands on its own: its reports name OUT's folders, not the cache's.
+  const std::string embedReport = slurp(out / "embed" / "embed.json");
+  EXPECT_EQ(embedReport.find(".gravida-cache"), std::string::npos);
+  EXPECT_NE(embedReport.find((out / "reconstruct").string()), std::string::npos);
+  EXPECT_NE(slurp(out / "voxelize" / "report.json").find((out / "embed").string()), std::string::npos);
 
   // The validation report: one file, its pictures inline, its checks; headless Chromium draws it
   // with every picture (the page counts the pictures it could draw once loaded).
@@ -162,6 +167,13 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   {
     EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
   }
+
+  // Snakemake removes a rule's output (build.json) before it reruns the rule: the folder is still
+  // known for a build's, and the build replaces it.
+  fs::remove(out / "build.json");
+  r = gravidaRun(build(out, "--set voxels.spacing_mm=3"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached voxelize:cached ");
 
   // An OUT that is not a build's folder is refused, and left alone.
   const fs::path mine = dir / "mine";

@@ -112,4 +112,15 @@ TEST(Cohort, SnakemakeBuildsASmallCohortSharingItsStages)
   const bool firstFour = statuses["eight-4"] == "phantom:ran embed:ran voxelize:ran ";
   EXPECT_EQ(statuses[firstFour ? "eight-6" : "eight-4"], "phantom:cached embed:cached voxelize:ran ")
     << statuses["eight-4"] << " | " << statuses["eight-6"];
+
+  // The cohort written again leaves its unchanged scenes alone (Snakemake has nothing to do), and
+  // a model whose build.json went (a failed or removed job) is rebuilt from the cache.
+  const auto time = fs::last_write_time(dir / "scenes" / "eight-4.json");
+  r = gravidaRun("cohort " + spec.string() + " -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(fs::last_write_time(dir / "scenes" / "eight-4.json"), time);
+  fs::remove(dir / "models" / "eight-6" / "build.json");
+  r = runCommand("cd " + dir.string() + " && snakemake --cores 2 --quiet");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(dir / "models" / "eight-6" / "build.json"));
 }

@@ -212,3 +212,34 @@ TEST(Scene, AChangeRerunsOnlyTheStagesAfterIt)
   EXPECT_EQ(changed(unit), "phantom reconstruct embed simulate voxelize ");
   EXPECT_EQ(plan(scene, { "posture.name=standing" }), base); // the same scene, the same keys
 }
+
+TEST(Scene, TheFilesAStageReadsAreInItsKeyByTheirContents)
+{
+  // A segmentation: the label map and the table beside it, which the reconstruction reads.
+  const fs::path dir = gravida::testing::scratchPath("scene", "segmentation");
+  fs::create_directories(dir);
+  std::ofstream(dir / "seg.nii.gz") << "label voxels";
+  std::ofstream(dir / "labels.txt") << "1 0 0 255 1 1 1 \"uterine wall\"";
+  std::ofstream(dir / "unit.mrk.json") << "{}";
+  std::ofstream(dir / "image.nii.gz") << "grey values";
+  const json doc = { { "gravida_scene", 1 },
+    { "unit", { { "segmentation", { { "labels", "seg.nii.gz" }, { "landmarks", "unit.mrk.json" } } } } } };
+  std::ofstream(dir / "seg.json") << doc.dump();
+  const auto base = plan(dir / "seg.json");
+  // The table beside the label map edited: the reconstruction and everything after it rerun.
+  std::ofstream(dir / "labels.txt") << "1 0 0 255 1 1 1 \"placenta\"";
+  const auto table = plan(dir / "seg.json");
+  EXPECT_NE(table.at("reconstruct"), base.at("reconstruct"));
+  EXPECT_NE(table.at("embed"), base.at("embed"));
+  // The landmarks edited: the embedding onwards, not the reconstruction.
+  std::ofstream(dir / "unit.mrk.json") << "{ }";
+  const auto landmarks = plan(dir / "seg.json");
+  EXPECT_EQ(landmarks.at("reconstruct"), table.at("reconstruct"));
+  EXPECT_NE(landmarks.at("embed"), table.at("embed"));
+  // The display image added and the label map's path spelled otherwise: no stage reruns.
+  json other = doc;
+  other["unit"]["segmentation"]["image"] = "image.nii.gz";
+  other["unit"]["segmentation"]["labels"] = "./seg.nii.gz";
+  std::ofstream(dir / "seg2.json") << other.dump();
+  EXPECT_EQ(plan(dir / "seg2.json"), landmarks);
+}
