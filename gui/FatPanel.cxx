@@ -412,13 +412,8 @@ void FatPanel::setNoFat(const QString& source)
     restore(Body->currentText().toStdString(), after);
     return;
   }
-  try
+  if (!sculptureReady())
   {
-    startSculpture();
-  }
-  catch (const std::exception& e)
-  {
-    Window->reportError(QString("fat: ") + e.what());
     return;
   }
   beginEdit();
@@ -497,6 +492,20 @@ void FatPanel::startSculpture()
   }
 }
 
+bool FatPanel::sculptureReady()
+{
+  try
+  {
+    startSculpture();
+    return true;
+  }
+  catch (const std::exception& e)
+  {
+    Window->reportError(QString("fat: ") + e.what());
+    return false;
+  }
+}
+
 void FatPanel::rebuild()
 {
   // The marks first, then every stroke in order: what `gravida fat` does with the saved files.
@@ -550,13 +559,8 @@ void FatPanel::finishStroke()
 
 bool FatPanel::brushAt(const Eigen::Vector3d& point, bool first, Qt::KeyboardModifiers modifiers)
 {
-  try
+  if (!sculptureReady())
   {
-    startSculpture();
-  }
-  catch (const std::exception& e)
-  {
-    Window->reportError(QString("fat: ") + e.what());
     return false;
   }
   if (!(Sculpture->distanceToSkin(point) <= Radius->value()))
@@ -640,13 +644,8 @@ void FatPanel::clearStrokes()
     return;
   }
   finishStroke();
-  try
+  if (!sculptureReady())
   {
-    startSculpture();
-  }
-  catch (const std::exception& e)
-  {
-    Window->reportError(QString("fat: ") + e.what());
     return;
   }
   beginEdit();
@@ -726,13 +725,8 @@ void FatPanel::showStatus(const QString& text)
 
 bool FatPanel::buildLayer(bool settle)
 {
-  try
+  if (!sculptureReady())
   {
-    startSculpture();
-  }
-  catch (const std::exception& e)
-  {
-    Window->reportError(QString("fat: ") + e.what());
     return false;
   }
   if (Strokes.empty())

@@ -106,6 +106,8 @@ signals:
 
 private:
   void startSculpture();
+  /// startSculpture(), its error reported: false when there is no body to sculpt.
+  bool sculptureReady();
   void rebuild();
   void beginEdit();
   void finishEdit(const QString& text);

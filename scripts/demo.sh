@@ -8,7 +8,9 @@
 # layer sculpted on it and settled under standing gravity (examples/fat/belly.strokes.json, the
 # default no-fat lines: out/demo/fat-12wa/, picture fat-12wa.png), and
 # that model as a 2 mm voxel model with tissue properties at 64 MHz for FDTD codes (NIfTI,
-# MetaImage, gprMax: out/demo/voxels-12wa/, picture voxels-12wa-sagittal.png).
+# MetaImage, gprMax: out/demo/voxels-12wa/, picture voxels-12wa-sagittal.png); and the seeds'
+# 13-week model from its scene file (examples/models/13wa-us.json), standing with fat, by
+# `gravida build`, with its validation report (out/demo/model-13wa/report.html).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -38,5 +40,10 @@ xvfb-run -a -s "-screen 0 1280x1024x24" "$g" fat "$out/standing-12wa" \
 cp "$out/fat-12wa/fat.png" "$out/fat-12wa.png"
 "$g" voxelize "$out/fat-12wa" -o "$out/voxels-12wa"
 for plane in sagittal coronal; do cp "$out/voxels-12wa/$plane.png" "$out/voxels-12wa-$plane.png"; done
+# The same kind of model from one scene file: the seeds' 13-week model standing with the fat
+# layer, built stage by stage through the cache, with its validation report
+# (out/demo/model-13wa/, report.html; docs/scene.md).
+xvfb-run -a -s "-screen 0 1280x1024x24" "$g" build "$root/examples/models/13wa-us.json" \
+  --set posture.name=standing --set fat.strokes=../fat/belly.strokes.json -o "$out/model-13wa"
 "$g" info "$out/mri-32wa/labels.nii.gz"
 echo "demo: wrote $out"

@@ -98,8 +98,10 @@ TEST(WorkstationProgram, ItsWindowOpensOnAPhantomAndShowsIt)
   const pid_t pid = gravida::testing::startInBackground(
     std::string(GRAVIDA_WORKSTATION) + " " + dir.string() + " --size 1200x800");
   ASSERT_GT(pid, 0);
-  // The window, by its title (xdotool waits for it to be mapped).
-  const auto found = runCommand("timeout 60 xdotool search --sync --onlyvisible --name Gravida");
+  // The window, by its title and its process (other GUI tests' windows share the X server when
+  // ctest runs them side by side; xdotool waits for it to be mapped).
+  const auto found = runCommand("timeout 60 xdotool search --all --sync --onlyvisible --pid " +
+                                std::to_string(pid) + " --name Gravida");
   ASSERT_EQ(found.code, 0) << found.err;
   std::string id = found.out.substr(0, found.out.find('\n'));
   ASSERT_FALSE(id.empty());
