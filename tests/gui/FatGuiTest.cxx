@@ -7,6 +7,7 @@
 // circle under the mouse, the layer built in the background (its tetrahedra hold the volume
 // between the skins within 1 %, and it is shown), and the model with its layer voxelised by the
 // voxel tool.
+#include "GuiWindow.h"
 #include "AnalyticMeshes.h"
 #include "PhysicsSupport.h"
 #include "TrunkModel.h"
@@ -44,11 +45,7 @@ const fs::path& modelFolder()
 TEST(FatTool, PicksBrushesUndoesAndBuildsTheLayer)
 {
   MainWindow window;
-  window.setQuiet(true);
-  window.resize(1300, 850);
-  window.addLoaded(loadPaths({ modelFolder() }));
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(gravida::testing::showWindow(window, { modelFolder() }));
   FatPanel* panel = window.fatPanel();
   ASSERT_NE(panel, nullptr);
   const QString group = QString::fromStdString(modelFolder().filename().string());

@@ -2,6 +2,7 @@
 // spherical unit, PhysicsSupport.h) opened, the posture stepped, run, paused, run to the end and
 // reset. Truth: the unit's rotation by Rodrigues' formula about the femoral heads, the body's
 // points back to what was read.
+#include "GuiWindow.h"
 #include "AnalyticMeshes.h"
 #include "PhysicsSupport.h"
 #include "TrunkModel.h"
@@ -61,11 +62,7 @@ SceneObjectPtr objectNamed(Scene* scene, const std::string& name, const std::str
 TEST(PostureTool, StepsRunsPausesFinishesAndResets)
 {
   MainWindow window;
-  window.setQuiet(true);
-  window.resize(1300, 850);
-  window.addLoaded(loadPaths({ modelFolder() }));
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(gravida::testing::showWindow(window, { modelFolder() }));
   PosturePanel* panel = window.posturePanel();
   const QString group = QString::fromStdString(modelFolder().filename().string());
   ASSERT_TRUE(panel->modelGroups().contains(group)) << panel->modelGroups().join(",").toStdString();

@@ -98,6 +98,20 @@ TEST(WorkstationProgram, ItsWindowOpensOnAPhantomAndShowsIt)
   const pid_t pid = gravida::testing::startInBackground(
     std::string(GRAVIDA_WORKSTATION) + " " + dir.string() + " --size 1200x800");
   ASSERT_GT(pid, 0);
+  // Stopped whatever happens below (a failed assertion returns early; a program left running
+  // holds ctest's output open until its time-out).
+  struct Stop
+  {
+    pid_t pid;
+    bool done = false;
+    ~Stop()
+    {
+      if (!done)
+      {
+        gravida::testing::stopProcess(pid);
+      }
+    }
+  } stop{ pid };
   // The window, by its title and its process (other GUI tests' windows share the X server when
   // ctest runs them side by side; xdotool waits for it to be mapped).
   const auto found = runCommand("timeout 60 xdotool search --all --sync --onlyvisible --pid " +
@@ -147,6 +161,7 @@ TEST(WorkstationProgram, ItsWindowOpensOnAPhantomAndShowsIt)
   }
   EXPECT_GT(changed, 1000u) << "compare " << first << " with " << second;
   EXPECT_EQ(::waitpid(pid, nullptr, WNOHANG), 0) << "the program is still running";
+  stop.done = true;
   gravida::testing::stopProcess(pid);
 }
 

@@ -2,6 +2,7 @@
 // opened, the tools' settings, the fat tool's strokes and painted line as files beside it) is a
 // scene `gravida build` takes, and opening it sets the tools back; and a scene opened is built in
 // the background (its stages cached in the user's cache) and what it made is shown.
+#include "GuiWindow.h"
 #include "GuiTestSupport.h"
 #include "PhysicsSupport.h"
 #include "TrunkModel.h"
@@ -39,11 +40,7 @@ TEST(SceneFiles, TheSessionSavedIsASceneAndOpensTheToolsBack)
      "placenta": "fundal", "seed": 7}})";
   const fs::path& model = gravida::testing::trunkModelFolder("scene-gui");
   MainWindow window;
-  window.setQuiet(true);
-  window.resize(1300, 850);
-  window.addLoaded(loadPaths({ phantom, model }));
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(gravida::testing::showWindow(window, { phantom, model }));
 
   // The tools set away from their defaults.
   ReconstructionOptions r;
@@ -120,10 +117,7 @@ TEST(SceneFiles, ASceneOpenedIsBuiltAndShown)
     "reconstruction": {"method": "truth"}, "voxels": {"spacing_mm": 6}, "posture": {"angle_deg": 25},
     "outputs": {"pictures": false}})";
   MainWindow window;
-  window.setQuiet(true);
-  window.resize(1300, 850);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(gravida::testing::showWindow(window));
   QSignalSpy added(window.scene(), &Scene::objectsAdded);
   window.openPaths({ scene });
   ASSERT_TRUE(added.wait(600000));

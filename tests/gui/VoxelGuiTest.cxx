@@ -3,6 +3,7 @@
 // label map (the others hidden) and paged voxel by voxel, the status bar naming the tissue under
 // the crosshair with its properties, the table's volumes against the ellipsoid's and the ball's
 // own, and the voxel model saved as `gravida voxelize` writes it (read back: the same voxels).
+#include "GuiWindow.h"
 #include "PhysicsSupport.h"
 #include "TrunkModel.h"
 #include "TestSupport.h"
@@ -31,11 +32,7 @@ TEST(VoxelTool, VoxelisesAModelPagesItAndSavesIt)
 {
   const fs::path& folder = gravida::testing::trunkModelFolder("voxel-gui");
   MainWindow window;
-  window.setQuiet(true);
-  window.resize(1300, 850);
-  window.addLoaded(loadPaths({ folder }));
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(gravida::testing::showWindow(window, { folder }));
   VoxelPanel* panel = window.voxelPanel();
   ASSERT_NE(panel, nullptr);
   const QString group = QString::fromStdString(folder.filename().string());

@@ -1,8 +1,12 @@
 // The scene format (pipeline/SceneFile.h) and the build's plan (BuildCommand.h, dry runs): every
 // refusal names the file, the key and the problem; the defaults are filled in; --set reads JSON
 // or strings; the stages a scene asks for; and the cache keys: a change reruns exactly the stages
-// after it (the keys of the stages before it stay).
+// after it (the keys of the stages before it stay); the content hash against FNV-1a's published
+// values; the report's checks from hand-written stage reports; the cohort's grid.
 #include "BuildCommand.h"
+#include "BuildReport.h"
+#include "CohortCommand.h"
+#include "ContentHash.h"
 #include "SceneFile.h"
 #include "TestSupport.h"
 
@@ -242,4 +246,79 @@ TEST(Scene, TheFilesAStageReadsAreInItsKeyByTheirContents)
   other["unit"]["segmentation"]["labels"] = "./seg.nii.gz";
   std::ofstream(dir / "seg2.json") << other.dump();
   EXPECT_EQ(plan(dir / "seg2.json"), landmarks);
+}
+
+TEST(ContentHash, IsFnv1aOfTheBytesAndOfAFoldersFiles)
+{
+  // The published 64-bit FNV-1a test vectors (Fowler, Noll, Vo).
+  EXPECT_EQ(ContentHash().hex(), "cbf29ce484222325");
+  EXPECT_EQ(ContentHash().add("a").hex(), "af63dc4c8601ec8c");
+  EXPECT_EQ(ContentHash().add("foobar").hex(), "85944171f73967e8");
+  // A file hashes as its bytes; a folder by its files' names and bytes.
+  const fs::path dir = gravida::testing::scratchPath("scene", "hashed");
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "f.txt") << "foobar";
+  EXPECT_EQ(ContentHash().addFile(dir / "sub" / "f.txt").hex(), "85944171f73967e8");
+  const std::string folder = ContentHash().addFile(dir).hex();
+  std::ofstream(dir / "sub" / "f.txt") << "foobaz";
+  EXPECT_NE(ContentHash().addFile(dir).hex(), folder);
+  EXPECT_THROW(ContentHash().addFile(dir / "missing"), std::runtime_error);
+}
+
+TEST(BuildReport, ChecksComeFromTheStagesReportsAndFailuresAreNamed)
+{
+  // A build folder of hand-written stage reports: a closed mesh, a unit outside the body.
+  const fs::path dir = gravida::testing::scratchPath("scene", "report");
+  fs::create_directories(dir / "reconstruct");
+  fs::create_directories(dir / "embed");
+  std::ofstream(dir / "reconstruct" / "report.json") << R"({"tissues": [{"name": "placenta",
+    "closed": true, "components": 1, "triangles": 100, "mesh_volume_mm3": 9000, "label_volume_mm3": 9100}]})";
+  std::ofstream(dir / "embed" / "embed.json") << R"J({"checks": {"inside_body": false,
+    "skin_clearance_mm": -12.5, "ufu_points_outside_body": 7, "clear_of_skeleton": true,
+    "skeleton_clearance_mm": 3, "pelvic_region_fraction": 0.5,
+    "abdominal_wall_mm": {"skin_to_uterus_min": -11, "skin_to_uterus_median": 20}},
+    "registration": {"rms_mm": 0.5, "residuals": []}, "warnings": ["the deformed body crosses itself (2 pairs of triangles)"]})J";
+  const SceneDescription scene = parseScene(phantomScene(), "/tmp/s.json");
+  std::map<std::string, bool> checks;
+  for (const auto& c : buildChecks(dir, scene))
+  {
+    checks[c.name] = c.passed;
+  }
+  EXPECT_TRUE(checks.at("the placenta mesh is closed"));
+  EXPECT_FALSE(checks.at("the unit lies inside the body"));
+  EXPECT_TRUE(checks.at("the unit is clear of the skeleton"));
+  EXPECT_FALSE(checks.at("abdominal wall in front of the uterus (at least 5 mm)"));
+  EXPECT_TRUE(checks.at("registration residual (RMS under 5 mm)"));
+  EXPECT_FALSE(checks.at("the body does not cross itself"));
+  // The page: the failures first, in red, and the summary says how many.
+  writeBuildReport(dir, { { "stages", nlohmann::json::array() } }, scene);
+  std::ifstream in(dir / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("3 of 6 checks failed"), std::string::npos);
+  EXPECT_LT(html.find("FAILED"), html.find("passed</td>"));
+}
+
+TEST(Cohort, TheGridExpandsFirstKeySlowestAndNothingIsWrittenForABadVariant)
+{
+  const fs::path base = writeScene("cohort-base.json", phantomScene());
+  const fs::path spec = base.parent_path() / "grid.cohort.json";
+  std::ofstream(spec) << R"({"gravida_cohort": 1, "name": "g", "base": "cohort-base.json",
+    "grid": {"unit.phantom.ga_weeks": [10, 13], "posture.name": ["supine", "standing"]}})";
+  const fs::path dir = base.parent_path() / "cohort-out";
+  fs::remove_all(dir);
+  std::ostringstream log;
+  CohortJob job{ spec, dir, "/usr/bin/true" };
+  const auto variants = runCohortJob(job, log);
+  std::vector<std::string> names;
+  for (const auto& v : variants)
+  {
+    names.push_back(v.name);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{ "g-10wa-supine", "g-10wa-standing", "g-13wa-supine", "g-13wa-standing" }));
+  EXPECT_EQ(readScene(dir / "scenes" / "g-13wa-standing.json").posture.posture, Posture::Standing);
+  std::ofstream(spec) << R"({"gravida_cohort": 1, "base": "cohort-base.json", "grid": {"voxels.spacing_mm": [2, 50]}})";
+  const fs::path bad = base.parent_path() / "cohort-bad";
+  fs::remove_all(bad);
+  EXPECT_THROW(runCohortJob({ spec, bad, "" }, log), SceneError);
+  EXPECT_FALSE(fs::exists(bad));
 }
