@@ -47,6 +47,7 @@ add_library(gravida_filters
   registration/UfuEmbedding.cxx
   registration/UterusHosting.cxx
   MeshGeometry.cxx
+  MeshChecks.cxx
   deformation/CollisionModel.cxx
   deformation/CorotationalHexahedronFem.cxx
   deformation/CorotationalTetrahedronFem.cxx

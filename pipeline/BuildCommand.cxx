@@ -1,6 +1,7 @@
 #include "BuildCommand.h"
 
 #include "BuildReport.h"
+#include "CheckCommand.h"
 
 #include "ContentHash.h"
 #include "EmbedCommand.h"
@@ -292,6 +293,25 @@ std::vector<StagePlan> planStages(const SceneDescription& d)
       { { "fat", part(doc, "fat") }, { "material", part(part(doc, "materials"), "fat") },
         { "pictures", pictures } },
       files);
+  }
+
+  if (d.checks)
+  {
+    // The last model's mesh checks and the unit close up, for the report.
+    StagePlan p;
+    p.stage.name = "check";
+    p.inputs = { model };
+    p.stage.what = "the meshes checked: closed, manifold, not crossing (CGAL), no tissue in another";
+    p.run = [pictures](const fs::path& out, const std::vector<fs::path>& in, std::ostream& log,
+              const ProgressCallback& progress)
+    {
+      CheckJob job;
+      job.modelFolder = in.at(0);
+      job.outputFolder = out;
+      job.render = pictures;
+      runCheckJob(job, log, progress);
+    };
+    (void)keyed(std::move(p), { { "pictures", pictures } }, {});
   }
 
   if (d.voxels)

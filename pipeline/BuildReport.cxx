@@ -154,6 +154,10 @@ std::vector<ReportCheck> buildChecks(const fs::path& folder, const SceneDescript
     checks.push_back({ "registration residual (RMS under 5 mm)", rms < 5, num(rms, 3) + " mm" });
     for (const auto& w : embed["warnings"])
     {
+      if (fs::exists(folder / "check" / "checks.json"))
+      {
+        break; // the check stage's CGAL test of the final body below
+      }
       const std::string s = w.get<std::string>();
       if (s.find("crosses itself") != std::string::npos)
       {
@@ -182,6 +186,57 @@ std::vector<ReportCheck> buildChecks(const fs::path& folder, const SceneDescript
       checks.push_back({ "the fat settled", fat["settle"].value("converged", false),
         std::to_string(fat["settle"].value("steps", 0)) + " steps" });
     }
+  }
+  const nlohmann::json meshChecks = readJsonReport(folder / "check" / "checks.json");
+  if (meshChecks.is_object())
+  {
+    // The final model's meshes (the check stage): one line per kind of check, the failures named.
+    std::string open, crossing;
+    std::size_t meshes = 0, touching = 0;
+    for (const auto& m : meshChecks["meshes"])
+    {
+      ++meshes;
+      const std::string name = m.value("name", "?");
+      if (!m.value("closed", false) || !m.value("manifold", false))
+      {
+        open += (open.empty() ? "" : "; ") + name + ": " + std::to_string(m.value("boundary_edges", 0)) +
+          " boundary edges, " + std::to_string(m.value("non_manifold_edges", 0)) + " non-manifold edges";
+      }
+      const std::size_t pairs = m.value("self_intersecting_pairs", std::size_t(0)),
+                        touch = m.value("touching_pairs", std::size_t(0));
+      touching += touch;
+      if (pairs > touch)
+      {
+        const auto& at = m["first_crossing_lps_mm"];
+        crossing += (crossing.empty() ? "" : "; ") + name + ": " + std::to_string(pairs - touch) +
+          " pairs, the first near (" + num(at[0].get<double>(), 0) + ", " + num(at[1].get<double>(), 0) + ", " +
+          num(at[2].get<double>(), 0) + ") mm";
+      }
+      else if (!m.value("self_intersection_checked", false))
+      {
+        crossing += (crossing.empty() ? "" : "; ") + name + ": not checked (not manifold)";
+      }
+    }
+    checks.push_back({ "every mesh of the model is closed and manifold", open.empty(),
+      open.empty() ? std::to_string(meshes) + " meshes" : open });
+    checks.push_back({ "no mesh crosses itself (CGAL self_intersections)", crossing.empty(),
+      crossing.empty() ? std::to_string(meshes) + " meshes" +
+          (touching ? ", " + std::to_string(touching) + " pairs of triangles touching at a point" : "")
+                       : crossing });
+    std::string inside, outside;
+    for (const auto& o : meshChecks["overlaps"])
+    {
+      const auto& at = o["where_lps_mm"];
+      std::string& to = o.value("rule", "") == "inside" ? outside : inside;
+      to += (to.empty() ? "" : "; ") + std::to_string(o.value("vertices", 0)) + " vertices of " + o.value("mesh", "?") +
+        (o.value("rule", "") == "inside" ? " outside " : " inside ") + o.value("other", "?") + ", by up to " +
+        num(number(o, "deepest_mm"), 2) + " mm near (" + num(at[0].get<double>(), 0) + ", " +
+        num(at[1].get<double>(), 0) + ", " + num(at[2].get<double>(), 0) + ")";
+    }
+    checks.push_back({ "no tissue inside another (unit, bones, fat)", inside.empty(),
+      inside.empty() ? std::to_string(meshChecks.value("pairs_checked", 0)) + " pairs of meshes" : inside });
+    checks.push_back({ "every part of the model inside the body", outside.empty(),
+      outside.empty() ? "every vertex within " + num(number(meshChecks, "tolerance_mm"), 3) + " mm" : outside });
   }
   const nlohmann::json vox = readJsonReport(folder / "voxelize" / "report.json");
   if (vox.is_object())
@@ -249,8 +304,9 @@ void writeBuildReport(const fs::path& folder, const nlohmann::json& build, const
   // Pictures.
   h << "<h2>Views</h2>\n";
   for (const auto& [file, caption] : std::vector<std::pair<fs::path, std::string>>{
-         { folder / "embed" / "embed.png", "the unit in the body (embedding): front, side, the unit close up" },
+         { folder / "embed" / "embed.png", "the unit in the body (embedding): front, left side" },
          { folder / "simulate" / "simulate.png", "standing: the body deformed, the unit turned" },
+         { folder / "check" / "unit.png", "the unit close up in the final model: front, left side" },
          { folder / "fat" / "fat.png", "the fat layer: the skin coloured by the fat's thickness" },
          { folder / "voxelize" / "axial.png", "the voxel model, axial through the unit" },
          { folder / "voxelize" / "coronal.png", "the voxel model, coronal" },
@@ -356,6 +412,28 @@ void writeBuildReport(const fs::path& folder, const nlohmann::json& build, const
     h << "<h2>Fat layer</h2>\n<table><tr><td>volume</td><td>" << num(number(fat, "fat_volume_ml"), 1)
       << " ml</td></tr><tr><td>thickness mean / max</td><td>" << num(number(t, "mean")) << " / " << num(number(t, "max"))
       << " mm</td></tr><tr><td>tetrahedra</td><td>" << fat.value("tetrahedra", 0) << "</td></tr></table>\n";
+  }
+
+  if (const nlohmann::json meshChecks = readJsonReport(folder / "check" / "checks.json"); meshChecks.is_object())
+  {
+    h << "<h2>Mesh checks of the model</h2>\n<p>" << html(meshChecks.value("self_intersection_test", "")) << "; "
+      << html(meshChecks.value("overlap_test", "")) << "</p>\n<table><tr><th>mesh</th><th>triangles</th>"
+         "<th>components</th><th>closed</th><th>manifold</th><th>crossing pairs</th><th>touching pairs</th>"
+         "<th>volume (ml)</th></tr>\n";
+    for (const auto& m : meshChecks["meshes"])
+    {
+      const bool ok = m.value("passed", false);
+      h << "<tr" << (ok ? "" : " class=\"fail\"") << "><td>" << html(m.value("name", "")) << "</td><td>"
+        << m.value("triangles", 0) << "</td><td>" << m.value("components", 0) << "</td><td>"
+        << (m.value("closed", false) ? "yes" : "no") << "</td><td>" << (m.value("manifold", false) ? "yes" : "no")
+        << "</td><td>"
+        << (m.value("self_intersection_checked", false)
+               ? std::to_string(m.value("self_intersecting_pairs", 0) - m.value("touching_pairs", 0))
+               : std::string("not checked"))
+        << "</td><td>" << m.value("touching_pairs", 0) << "</td><td>" << num(number(m, "volume_ml"), 1)
+        << "</td></tr>\n";
+    }
+    h << "</table>\n";
   }
 
   h << "<h2>Stages</h2>\n<table><tr><th>stage</th><th>status</th><th>seconds</th><th>what</th></tr>";

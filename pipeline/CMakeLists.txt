@@ -13,6 +13,7 @@ add_library(gravida_pipeline
   ReconstructCommand.cxx
   RegisterCommand.cxx
   SimulateCommand.cxx
+  CheckCommand.cxx
   FatCommand.cxx
   SnapshotCommand.cxx
   VoxelizeCommand.cxx

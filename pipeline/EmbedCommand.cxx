@@ -99,14 +99,6 @@ std::filesystem::path findUfuLandmarks(const EmbedJob& job)
     "disc with --ufu-landmarks");
 }
 
-std::array<double, 3> tissueColor(const std::string& name)
-{
-  if (const LabelEntry* e = defaultLabelTable().findByName(name))
-  {
-    return { e->rgb[0] / 255.0, e->rgb[1] / 255.0, e->rgb[2] / 255.0 };
-  }
-  return { 0.8, 0.8, 0.8 };
-}
 
 nlohmann::json representationJson(const RepresentationFigures& f)
 {
@@ -125,7 +117,7 @@ void renderEmbedding(const WomanModel& model, int size, const std::filesystem::p
   for (const auto& m : model.ufu)
   {
     keep.push_back(toPolyData(m.mesh));
-    items.push_back({ keep.back(), tissueColor(m.name), m.name == "uterine wall" ? 0.45 : 1.0 });
+    items.push_back({ keep.back(), tissueColour(m.name), m.name == "uterine wall" ? 0.45 : 1.0 });
   }
   for (const auto& b : model.skeleton)
   {

@@ -2,6 +2,7 @@
 
 #include "AtomicFile.h"
 #include "IOError.h"
+#include "LabelTableIO.h"
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -21,6 +22,15 @@
 
 namespace gravida
 {
+
+std::array<double, 3> tissueColour(const std::string& name)
+{
+  if (const LabelEntry* e = defaultLabelTable().findByName(name))
+  {
+    return { e->rgb[0] / 255.0, e->rgb[1] / 255.0, e->rgb[2] / 255.0 };
+  }
+  return { 0.8, 0.8, 0.8 };
+}
 
 namespace
 {

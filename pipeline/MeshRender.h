@@ -44,6 +44,10 @@ struct RenderOptions
   std::optional<std::array<double, 6>> focus;
 };
 
+/// A tissue's colour (0..1) from the default label table by its name; light grey for a name it
+/// does not know.
+std::array<double, 3> tissueColour(const std::string& name);
+
 /// Renders and writes a PNG (atomically). Throws on an empty scene or a failed render.
 void renderMeshesToPng(const std::vector<RenderItem>& items,
   const RenderOptions& options,

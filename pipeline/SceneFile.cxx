@@ -607,6 +607,7 @@ SceneDescription parseScene(const nlohmann::json& document, const fs::path& file
   {
     Section o = top.section("outputs");
     d.pictures = o.flag("pictures", true);
+    d.checks = o.flag("checks", true);
     o.finish();
   }
   top.finish();

@@ -97,6 +97,7 @@ struct SceneDescription
   std::optional<SceneVoxels> voxels;
   std::vector<double> frequencies{ 64e6 };
   bool pictures = true;
+  bool checks = true; ///< the check stage (the model's mesh checks, the unit close up)
 };
 
 /// Sets one value of a scene document by its dotted key ("voxels.spacing_mm=1"); the value is read

@@ -29,14 +29,6 @@ nlohmann::json toJson(const DistanceStatistics& d)
   return { { "min", d.min }, { "p5", d.p5 }, { "median", d.median }, { "vertices", d.count } };
 }
 
-std::array<double, 3> tissueColour(const std::string& name)
-{
-  if (const LabelEntry* e = defaultLabelTable().findByName(name))
-  {
-    return { e->rgb[0] / 255.0, e->rgb[1] / 255.0, e->rgb[2] / 255.0 };
-  }
-  return { 0.8, 0.8, 0.8 };
-}
 
 VolumeMesh latticeMesh(const PostureResult& r, const Eigen::VectorXd& nodes)
 {

@@ -89,7 +89,8 @@ bool drawText(vtkImageData* rgbImage, const std::string& text, int x, int y, int
 template <typename LabelVolume>
 void renderSlice(const IntensityImage* image, const LabelVolume* labels, const LabelTable& table,
   const std::string& plane, int index, double opacity, const std::filesystem::path& output,
-  double pixel = 0, const std::vector<std::pair<LabelValue, std::string>>* legend = nullptr)
+  double pixel = 0, const std::vector<std::pair<LabelValue, std::string>>* legend = nullptr,
+  const std::vector<LineSegment>* outlines = nullptr)
 {
   const ImageGeometry& g = image ? image->geometry : labels->geometry;
   // In-plane axes (u, v) and the slice axis w, in index space.
@@ -175,6 +176,32 @@ void renderSlice(const IntensityImage* image, const LabelVolume* labels, const L
         p[k] = static_cast<unsigned char>(std::lround(c[k]));
       }
     }
+  if (outlines)
+  {
+    // A point's continuous pixel position: pixel x covers index floor(x px / spacing), whose
+    // centre is origin + index spacing (the grid axis-aligned, as the voxel model's is).
+    auto pixelOf = [&](const Eigen::Vector3d& p, int axis, bool flip)
+    {
+      const double t = (p[axis] - g.origin[axis]) / g.spacing[axis] + 0.5; // in voxel edges
+      return (flip ? g.size[axis] - t : t) * g.spacing[axis] / px;
+    };
+    for (const LineSegment& s : *outlines)
+    {
+      const double x0 = pixelOf(s.a, u, false), y0 = pixelOf(s.a, v, v == 1);
+      const double x1 = pixelOf(s.b, u, false), y1 = pixelOf(s.b, v, v == 1);
+      const int steps = 1 + int(std::ceil(2 * std::max(std::abs(x1 - x0), std::abs(y1 - y0))));
+      for (int k = 0; k <= steps; ++k)
+      {
+        const double f = double(k) / steps;
+        const int x = int(std::floor(x0 + f * (x1 - x0))), y = int(std::floor(y0 + f * (y1 - y0)));
+        if (x >= 0 && x < W && y >= 0 && y < H)
+        {
+          unsigned char* q = rgb + 3 * (static_cast<std::size_t>(y) * W + x);
+          q[0] = q[1] = q[2] = 0;
+        }
+      }
+    }
+  }
   if (legend && !legend->empty())
   {
     // A panel under the slice: one row a tissue, its colour and its line of text.
@@ -268,10 +295,10 @@ void runSnapshot(const SnapshotJob& job)
 
 void writeLabelSlicePng(const ImageVolume<std::uint8_t>& labels, const LabelTable& table,
   const std::string& plane, int index, const std::filesystem::path& output, double pixel,
-  const std::vector<std::pair<LabelValue, std::string>>& legend)
+  const std::vector<std::pair<LabelValue, std::string>>& legend, const std::vector<LineSegment>& outlines)
 {
   renderSlice<ImageVolume<std::uint8_t>>(nullptr, &labels, table, plane, index, 1.0, output, pixel,
-    legend.empty() ? nullptr : &legend);
+    legend.empty() ? nullptr : &legend, outlines.empty() ? nullptr : &outlines);
 }
 
 } // namespace gravida

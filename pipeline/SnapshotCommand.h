@@ -4,6 +4,7 @@
 
 #include "ImageVolume.h"
 #include "LabelTable.h"
+#include "MeshPlaneCut.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -31,9 +32,12 @@ void runSnapshot(const SnapshotJob& job);
 /// One slice (index -1: the middle) of a one-byte label grid, the voxel model, in the table's
 /// colours, at true aspect, as radiologists read it; square pixels of `pixel` mm (0: the finer
 /// in-plane spacing). A `legend` adds a panel under the slice: per entry its label's colour and the
-/// text (drawn by VTK's FreeType renderer, no window).
+/// text (drawn by VTK's FreeType renderer, no window). `outlines` (world LPS millimetres, on the
+/// slice's plane: the meshes cut there, cutMeshWithPlane) are drawn over it as black lines one
+/// pixel wide, so the voxels can be checked against the surfaces they were made from.
 void writeLabelSlicePng(const ImageVolume<std::uint8_t>& labels, const LabelTable& table,
   const std::string& plane, int index, const std::filesystem::path& output, double pixel = 0,
-  const std::vector<std::pair<LabelValue, std::string>>& legend = {});
+  const std::vector<std::pair<LabelValue, std::string>>& legend = {},
+  const std::vector<LineSegment>& outlines = {});
 
 } // namespace gravida

@@ -1,6 +1,7 @@
 // The `gravida` command line: one subcommand per job. It only composes library calls.
 #include "BodyCommand.h"
 #include "BuildCommand.h"
+#include "CheckCommand.h"
 #include "CohortCommand.h"
 #include "ContentHash.h"
 #include "ConvertCommand.h"
@@ -208,6 +209,19 @@ int main(int argc, char** argv)
     "gprMax materials: none (the properties at the first frequency, default) or debye (multi-pole Debye fits of the Cole-Cole model, 50 MHz - 3 GHz and the frequencies asked)")
     ->check(CLI::IsMember({ "none", "debye" }));
   voxelize->add_option("-o,--output", voxOut, "Output folder")->required();
+
+  // check
+  auto* check = app.add_subcommand("check",
+    "The mesh checks of a model folder: each mesh closed, manifold, not crossing itself (CGAL), no "
+    "tissue inside another, everything inside the body; exit status 2 when one fails");
+  gravida::CheckJob cj;
+  std::string checkModel, checkOut;
+  bool checkNoPictures = false;
+  check->add_option("MODEL_DIR", checkModel, "Model folder (embed, simulate or fat output)")->required();
+  check->add_option("--tolerance", cj.tolerance, "mm a vertex may lie on the wrong side of another mesh (default 0.001)")
+    ->check(CLI::Range(0.0, 10.0));
+  check->add_flag("--no-pictures", checkNoPictures, "Skip unit.png, the unit close up");
+  check->add_option("-o,--output", checkOut, "Output folder (checks.json, unit.png)")->required();
 
   // simulate
   auto* simulate = app.add_subcommand("simulate",
@@ -462,6 +476,15 @@ int main(int argc, char** argv)
       }
       gravida::TerminalProgress bar(quiet);
       gravida::runVoxelizeJob(vj, std::cout, bar.callback("voxelize"));
+    }
+    else if (check->parsed())
+    {
+      cj.modelFolder = checkModel;
+      cj.outputFolder = checkOut;
+      cj.render = !checkNoPictures;
+      gravida::TerminalProgress bar(quiet);
+      const nlohmann::json doc = gravida::runCheckJob(cj, std::cout, bar.callback("check"));
+      return doc.value("passed", false) ? 0 : 2;
     }
     else if (simulate->parsed())
     {

@@ -24,6 +24,7 @@
 #include "ImplicitSurfaceMesher.h"
 #include "LabelHistogram.h"
 #include "LabelTableIO.h"
+#include "MeshChecks.h"
 #include "MeshSelfIntersection.h"
 #include "MlsSurface.h"
 #include "PhantomImaging.h"
@@ -295,23 +296,14 @@ void checkNesting(const char* method, const std::map<LabelValue, TissueSurface>&
       for (vtkIdType b = b0; b < b1; ++b)
       {
         const TriangleMeshDistance distance(list[b]->mesh);
-        const MeshProperties& box = props[b];
         for (std::size_t a = 0; a < list.size(); ++a)
         {
           if (a == static_cast<std::size_t>(b))
             continue;
-          for (const auto& p : list[a]->mesh.points)
-          {
-            if ((p.array() >= box.boundsMin.array()).all() && (p.array() <= box.boundsMax.array()).all())
-            {
-              const double d = distance.signedDistance(p);
-              if (d < -1e-6)
-              {
-                ++inside[a * list.size() + b];
-                deepest[a * list.size() + b] = std::min(deepest[a * list.size() + b], d);
-              }
-            }
-          }
+          // The check stage's test (MeshChecks.h).
+          const WrongSide w = pointsOnWrongSide(list[a]->mesh.points, distance, props[b], false, 1e-6);
+          inside[a * list.size() + b] = w.vertices;
+          deepest[a * list.size() + b] = -w.deepest;
         }
       }
     });

@@ -1,7 +1,7 @@
 gravida_add_gtest(gravida_filters_tests
   SOURCES GrowthCurvesTest.cxx MeshPropertiesTest.cxx ImplicitShapesTest.cxx
     ImplicitSurfaceMesherTest.cxx PartitionMesherTest.cxx MeshVoxelizationTest.cxx PointCloudIndexTest.cxx reconstruction/ReconstructionTest.cxx
-    MeshPlaneCutTest.cxx PlaneResamplingTest.cxx VertexClusteringTest.cxx
+    MeshPlaneCutTest.cxx MeshChecksTest.cxx PlaneResamplingTest.cxx VertexClusteringTest.cxx
     reconstruction/PoissonSurfaceTest.cxx reconstruction/vtkGravidaTissueReconstructionTest.cxx
     reconstruction/BoundaryDistanceTest.cxx reconstruction/SliceSubsamplingTest.cxx
     reconstruction/MeshSelfIntersectionTest.cxx reconstruction/ReconstructionStagesTest.cxx

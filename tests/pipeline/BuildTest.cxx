@@ -71,16 +71,16 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   // From an empty cache: every stage runs (with the pictures: the tests run under Xvfb).
   auto r = gravidaRun(build(out));
   ASSERT_EQ(r.code, 0) << r.err << r.out;
-  EXPECT_EQ(statuses(out), "phantom:ran reconstruct:ran embed:ran voxelize:ran ");
+  EXPECT_EQ(statuses(out), "phantom:ran reconstruct:ran embed:ran check:ran voxelize:ran ");
   for (const char* f : { "phantom/labels.nii.gz", "reconstruct/report.json", "embed/embed.json",
-         "voxelize/labels.nii.gz", "model/body.vtp", "log.txt" })
+         "check/checks.json", "check/unit.png", "voxelize/labels.nii.gz", "model/body.vtp", "log.txt" })
   {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   EXPECT_EQ(fs::read_symlink(out / "model"), "embed");
   const WomanModel model = readModelFolder(out / "model");
   EXPECT_EQ(model.ufu.size(), 5u);
-  EXPECT_NE(slurp(out / "log.txt").find("4/4 voxelize"), std::string::npos);
+  EXPECT_NE(slurp(out / "log.txt").find("5/5 voxelize"), std::string::npos);
   EXPECT_EQ(slurp(out / "log.txt").find(".partial-"), std::string::npos); // the final paths
   const auto doc = nlohmann::json::parse(slurp(out / "build.json"));
   EXPECT_EQ(doc["options"]["voxels"]["spacing_mm"], 2);
@@ -97,8 +97,15 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   EXPECT_NE(report.find("the uterine wall mesh is closed"), std::string::npos);
   EXPECT_NE(report.find("the unit lies inside the body"), std::string::npos);
   EXPECT_NE(report.find("crown-rump length"), std::string::npos);
+  // The check stage's CGAL and overlap checks of the model, with its table of meshes.
+  EXPECT_NE(report.find("no mesh crosses itself (CGAL self_intersections)"), std::string::npos);
+  EXPECT_NE(report.find("no tissue inside another (unit, bones, fat)"), std::string::npos);
+  EXPECT_NE(report.find("Mesh checks of the model"), std::string::npos);
+  const auto checks = nlohmann::json::parse(slurp(out / "check" / "checks.json"));
+  EXPECT_TRUE(checks["passed"].get<bool>()) << checks.dump(1);
+  EXPECT_EQ(checks["meshes"].size(), 1 + 5 + model.skeleton.size());
   const std::size_t pictures = count(report, "<img ");
-  EXPECT_GE(pictures, 3u); // the voxel model's slices at least; embed.png with a display
+  EXPECT_GE(pictures, 5u); // embed.png, unit.png, the voxel model's three slices
   const auto dom = runCommand("chromium --headless --no-sandbox --disable-gpu --virtual-time-budget=5000 "
                               "--dump-dom file://" + (out / "report.html").string());
   ASSERT_EQ(dom.code, 0) << dom.err;
@@ -109,7 +116,7 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   // Only the voxel size changed: only the voxelisation runs.
   r = gravidaRun(build(out, "--set voxels.spacing_mm=4"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached voxelize:ran ");
+  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached check:cached voxelize:ran ");
   EXPECT_DOUBLE_EQ(readLabelMap(out / "voxelize/labels.nii.gz").geometry.spacing[0], 4.0);
   const std::string before = slurp(out / "build.json");
 
@@ -158,7 +165,7 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   EXPECT_EQ(voxelModels, 2u); // 2 and 4 mm: the 3 mm one was stopped
   r = gravidaRun(build(out, "--set voxels.spacing_mm=3"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached voxelize:ran ");
+  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached check:cached voxelize:ran ");
   for (const auto& e : fs::directory_iterator(cache))
   {
     EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
@@ -173,7 +180,7 @@ TEST(Build, TheThirteenWeekModelCachedAtomicAndResumed)
   fs::remove(out / "build.json");
   r = gravidaRun(build(out, "--set voxels.spacing_mm=3"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached voxelize:cached ");
+  EXPECT_EQ(statuses(out), "phantom:cached reconstruct:cached embed:cached check:cached voxelize:cached ");
 
   // An OUT that is not a build's folder is refused, and left alone.
   const fs::path mine = dir / "mine";

@@ -109,8 +109,8 @@ TEST(Cohort, SnakemakeBuildsASmallCohortSharingItsStages)
     EXPECT_EQ(doc["options"]["voxels"]["spacing_mm"], m == std::string("eight-4") ? 4 : 6);
   }
   // One cache: whichever ran second found the phantom and the embedding done.
-  const bool firstFour = statuses["eight-4"] == "phantom:ran embed:ran voxelize:ran ";
-  EXPECT_EQ(statuses[firstFour ? "eight-6" : "eight-4"], "phantom:cached embed:cached voxelize:ran ")
+  const bool firstFour = statuses["eight-4"] == "phantom:ran embed:ran check:ran voxelize:ran ";
+  EXPECT_EQ(statuses[firstFour ? "eight-6" : "eight-4"], "phantom:cached embed:cached check:cached voxelize:ran ")
     << statuses["eight-4"] << " | " << statuses["eight-6"];
 
   // The cohort written again leaves its unchanged scenes alone (Snakemake has nothing to do), and

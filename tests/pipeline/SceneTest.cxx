@@ -5,9 +5,13 @@
 // values; the report's checks from hand-written stage reports; the cohort's grid.
 #include "BuildCommand.h"
 #include "BuildReport.h"
+#include "CheckCommand.h"
 #include "CohortCommand.h"
 #include "ContentHash.h"
+#include "IOError.h"
+#include "ModelFolder.h"
 #include "SceneFile.h"
+#include "AnalyticMeshes.h"
 #include "TestSupport.h"
 
 #include <gtest/gtest.h>
@@ -296,6 +300,59 @@ TEST(BuildReport, ChecksComeFromTheStagesReportsAndFailuresAreNamed)
   const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(html.find("3 of 6 checks failed"), std::string::npos);
   EXPECT_LT(html.find("FAILED"), html.find("passed</td>"));
+}
+
+TEST(CheckStage, OverlapsAndPartsOutsideTheBodyAreFoundAndTheReportSaysSo)
+{
+  // A model of balls whose overlaps are known: placenta (r 10 at 0) and fluid (r 10 at x = 15)
+  // overlap by 5 mm; a bone inside the body (r 100) and one sticking out of it by 5 mm.
+  using gravida::testing::sphereAt;
+  WomanModel m;
+  m.body = sphereAt({ 0, 0, 0 }, 100, 4);
+  m.ufu = { { "placenta", sphereAt({ 0, 0, 0 }, 10, 3) }, { "amniotic fluid", sphereAt({ 15, 0, 0 }, 10, 3) } };
+  m.skeleton = { { "sacrum", sphereAt({ 0, 60, 0 }, 20, 3) }, { "left femur", sphereAt({ 0, 0, 95 }, 10, 3) } };
+  const fs::path dir = gravida::testing::scratchPath("scene", "checked");
+  fs::remove_all(dir);
+  writeModelFolder(dir / "model", m);
+  std::ostringstream log;
+  CheckJob job;
+  job.modelFolder = dir / "model";
+  job.outputFolder = dir / "check";
+  job.render = false;
+  const nlohmann::json doc = runCheckJob(job, log);
+  EXPECT_FALSE(doc["passed"].get<bool>());
+  EXPECT_EQ(doc["meshes_failed"].get<int>(), 0) << log.str();
+  std::map<std::string, double> deepest;
+  for (const auto& o : doc["overlaps"])
+  {
+    deepest[o["mesh"].get<std::string>() + (o["rule"] == "inside" ? " outside " : " in ") + o["other"].get<std::string>()] =
+      o["deepest_mm"].get<double>();
+  }
+  ASSERT_EQ(deepest.size(), 3u) << doc["overlaps"].dump();
+  EXPECT_NEAR(deepest.at("amniotic fluid in placenta"), 5.0, 0.3); // the fluid's point (5, 0, 0)
+  EXPECT_NEAR(deepest.at("placenta in amniotic fluid"), 5.0, 0.3);
+  EXPECT_NEAR(deepest.at("bone left femur outside the body"), 5.0, 0.3);
+  EXPECT_TRUE(fs::exists(dir / "check" / "checks.json"));
+  // The report: these as failed checks, the meshes' own as passed.
+  const SceneDescription scene = parseScene(phantomScene(), "/tmp/s.json");
+  std::map<std::string, ReportCheck> checks;
+  for (const auto& c : buildChecks(dir, scene))
+  {
+    checks[c.name] = c;
+  }
+  EXPECT_TRUE(checks.at("every mesh of the model is closed and manifold").passed);
+  EXPECT_TRUE(checks.at("no mesh crosses itself (CGAL self_intersections)").passed);
+  EXPECT_FALSE(checks.at("no tissue inside another (unit, bones, fat)").passed);
+  EXPECT_NE(checks.at("no tissue inside another (unit, bones, fat)").detail.find("amniotic fluid inside placenta"),
+    std::string::npos);
+  EXPECT_FALSE(checks.at("every part of the model inside the body").passed);
+  EXPECT_NE(checks.at("every part of the model inside the body").detail.find("bone left femur outside the body"),
+    std::string::npos);
+  // Bad input: no model there, nothing written.
+  job.modelFolder = dir / "missing";
+  job.outputFolder = dir / "check-missing";
+  EXPECT_THROW(runCheckJob(job, log), IOError);
+  EXPECT_FALSE(fs::exists(dir / "check-missing" / "checks.json"));
 }
 
 TEST(Cohort, TheGridExpandsFirstKeySlowestAndNothingIsWrittenForABadVariant)

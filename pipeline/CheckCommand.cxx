@@ -1,0 +1,306 @@
+#include "CheckCommand.h"
+
+#include "IOError.h"
+#include "JsonReport.h"
+#include "MeshChecks.h"
+#include "MeshRender.h"
+#include "ModelFolder.h"
+#include "ModelVoxelization.h"
+#include "VertexClustering.h"
+#include "VtkMeshConversion.h"
+
+#include <vtkPolyData.h>
+#include <vtkSMPTools.h>
+#include <vtkSmartPointer.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+namespace gravida
+{
+
+namespace
+{
+enum class Part
+{
+  Body,
+  Unit,
+  Bone,
+  Fat
+};
+
+struct CheckedMesh
+{
+  std::string name; ///< as the report names it ("the body", "amniotic fluid", "bone L4", ...)
+  std::string file; ///< in the model folder
+  Part part;
+  const TriangleMesh* mesh;
+};
+
+nlohmann::json point(const Eigen::Vector3d& p)
+{
+  return { p.x(), p.y(), p.z() };
+}
+
+std::string where(const Eigen::Vector3d& p)
+{
+  std::ostringstream s;
+  s.precision(4);
+  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
+
+// A picture needs no more than some 60 000 triangles a mesh (the reconstruction's have up to a
+// million): vertex clustering, as the workstation's 3-D view.
+vtkSmartPointer<vtkPolyData> forDisplay(const TriangleMesh& mesh)
+{
+  constexpr std::size_t most = 60000;
+  return toPolyData(mesh.triangles.size() <= most
+      ? mesh
+      : clusterVertices(mesh, clusterCellForTriangles(computeMeshProperties(mesh).area, most)));
+}
+
+// The unit close up: the tissues around the fetus (wall, endometrium, fluid) and the bones
+// translucent, the placenta half, the fetus and its organs opaque; framed on the unit.
+void renderUnit(const WomanModel& model, int size, const std::filesystem::path& png)
+{
+  std::vector<vtkSmartPointer<vtkPolyData>> keep;
+  std::vector<RenderItem> items;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& m : model.ufu)
+  {
+    keep.push_back(forDisplay(m.mesh));
+    const bool around = m.name == "uterine wall" || m.name == "amniotic fluid" || m.name == "endometrium";
+    items.push_back({ keep.back(), tissueColour(m.name), around ? 0.2 : m.name == "placenta" ? 0.6 : 1.0 });
+    for (const auto& p : m.mesh.points)
+    {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  for (const auto& b : model.skeleton)
+  {
+    keep.push_back(forDisplay(b.mesh));
+    items.push_back({ keep.back(), { 0.93, 0.86, 0.70 }, 0.3 });
+  }
+  keep.push_back(toPolyData(model.body)); // clustered, the translucent skin showed its flipped cells
+  items.push_back({ keep.back(), { 0.95, 0.76, 0.65 }, 0.15 });
+  RenderOptions o;
+  o.width = o.height = size;
+  o.views = { "anterior", "left" };
+  const Eigen::Vector3d c = 0.5 * (lo + hi);
+  const double r = 0.6 * (hi - lo).maxCoeff() + 20;
+  o.focus = std::array<double, 6>{ c.x() - r, c.x() + r, c.y() - r, c.y() + r, c.z() - r, c.z() + r };
+  renderMeshesToPng(items, o, png);
+}
+} // namespace
+
+nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const ProgressCallback& progress)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  requireOutputFolder(job.outputFolder);
+  reportProgress(progress, 0.0, "reading the model");
+  ModelFolderReadOptions read;
+  read.requireUfu = false;
+  read.readCollision = false;
+  const WomanModel model = readModelFolder(job.modelFolder, read);
+  const TriangleMesh fat = fatLayerSurface(model);
+  std::filesystem::create_directories(job.outputFolder);
+
+  std::vector<CheckedMesh> meshes;
+  meshes.push_back({ "the body", "body.vtp", Part::Body, &model.body });
+  for (const auto& m : model.ufu)
+  {
+    meshes.push_back({ m.name, "ufu/" + m.name, Part::Unit, &m.mesh });
+  }
+  for (const auto& b : model.skeleton)
+  {
+    meshes.push_back({ "bone " + b.name, "skeleton/" + b.name, Part::Bone, &b.mesh });
+  }
+  if (!fat.empty())
+  {
+    meshes.push_back({ "the fat layer", model.fatTetrahedra.empty() ? "fat/outer.vtp" : "fat/fat.vtu",
+      Part::Fat, &fat });
+  }
+
+  // Each mesh on its own.
+  nlohmann::json meshJson = nlohmann::json::array();
+  std::vector<MeshCheckFigures> figures(meshes.size());
+  std::size_t meshesFailed = 0;
+  reportProgress(progress, 0.05, "self-intersections");
+  vtkSMPTools::For(0, vtkIdType(meshes.size()), 1,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        figures[std::size_t(i)] = checkMesh(*meshes[std::size_t(i)].mesh);
+      }
+    });
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+  {
+    const MeshCheckFigures& f = figures[i];
+    meshesFailed += !f.passed();
+    nlohmann::json m = { { "name", meshes[i].name },
+      { "file", meshes[i].file },
+      { "triangles", f.properties.triangles },
+      { "components", f.properties.components },
+      { "closed", f.properties.closed },
+      { "manifold", f.properties.manifold },
+      { "boundary_edges", f.properties.boundaryEdges },
+      { "non_manifold_edges", f.properties.nonManifoldEdges },
+      { "non_manifold_vertices", f.properties.nonManifoldVertices },
+      { "self_intersection_checked", f.self.checked },
+      { "self_intersecting_pairs", f.self.pairs },
+      { "touching_pairs", f.self.touching },
+      { "volume_ml", f.properties.signedVolume / 1000 },
+      { "passed", f.passed() } };
+    if (f.self.pairs > f.self.touching)
+    {
+      m["first_crossing_lps_mm"] = point(f.self.firstCrossing);
+    }
+    meshJson.push_back(m);
+  }
+
+  const double selfSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Meshes against each other: the unit's tissues are a partition (none inside another); bones,
+  // fat and unit apart; everything inside the body.
+  std::vector<std::unique_ptr<MeshSideTest>> side(meshes.size());
+  std::vector<MeshProperties> bounds(meshes.size());
+  std::vector<std::vector<std::array<double, 3>>> keys(meshes.size());
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+  {
+    bounds[i] = figures[i].properties;
+  }
+  auto sideOf = [&](std::size_t i) -> const MeshSideTest&
+  {
+    if (!side[i])
+    {
+      side[i] = std::make_unique<MeshSideTest>(*meshes[i].mesh, job.tolerance);
+    }
+    return *side[i];
+  };
+  auto boxesMeet = [&](std::size_t a, std::size_t b)
+  {
+    return (bounds[a].boundsMin.array() <= bounds[b].boundsMax.array() + job.tolerance).all() &&
+      (bounds[b].boundsMin.array() <= bounds[a].boundsMax.array() + job.tolerance).all();
+  };
+  nlohmann::json overlaps = nlohmann::json::array();
+  std::size_t pairsChecked = 0;
+  for (std::size_t b = 0; b < meshes.size(); ++b)
+  {
+    reportProgress(progress, 0.5 + 0.45 * double(b) / double(meshes.size()), "overlaps with " + meshes[b].name);
+    for (std::size_t a = 0; a < meshes.size(); ++a)
+    {
+      if (a == b)
+      {
+        continue;
+      }
+      const Part pa = meshes[a].part, pb = meshes[b].part;
+      const bool inside = pb == Part::Body;
+      const bool apart = pa != Part::Body && pb != Part::Body && !(pa == Part::Bone && pb == Part::Bone) &&
+        !(pa == Part::Fat && pb == Part::Fat);
+      if (!inside && !apart)
+      {
+        continue; // the body in nothing; bones may touch or interlock
+      }
+      if (apart && !boxesMeet(a, b))
+      {
+        ++pairsChecked;
+        continue;
+      }
+      // Where tissues meet they share vertices, which lie on the other mesh: no query for those.
+      if (apart && keys[b].empty())
+      {
+        keys[b] = sortedVertexKeys(*meshes[b].mesh);
+      }
+      const WrongSide w = apart
+        ? sideOf(b).wrongSide(pointsToQuery(meshes[a].mesh->points, bounds[b], job.tolerance, keys[b]), false)
+        : sideOf(b).wrongSide(meshes[a].mesh->points, true);
+      ++pairsChecked;
+      if (w.vertices > 0)
+      {
+        overlaps.push_back({ { "mesh", meshes[a].name },
+          { "other", meshes[b].name },
+          { "rule", inside ? "inside" : "apart" },
+          { "vertices", w.vertices },
+          { "deepest_mm", w.deepest },
+          { "where_lps_mm", point(w.where) } });
+      }
+    }
+  }
+
+  const double overlapSeconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - selfSeconds;
+  bool rendered = false;
+  std::vector<std::string> warnings;
+  if (job.render)
+  {
+    const char* display = std::getenv("DISPLAY");
+    if (!display || !*display)
+    {
+      warnings.push_back("no X display: unit.png not rendered (run under xvfb-run)");
+    }
+    else if (!model.ufu.empty())
+    {
+      reportProgress(progress, 0.95, "picture");
+      renderUnit(model, job.renderSize, job.outputFolder / "unit.png");
+      rendered = true;
+    }
+  }
+  nlohmann::json doc;
+  doc["generator"] = "gravida check";
+  doc["model"] = std::filesystem::absolute(job.modelFolder).lexically_normal().string();
+  doc["tolerance_mm"] = job.tolerance;
+  doc["self_intersection_test"] = "CGAL Polygon_mesh_processing::self_intersections (pairs that only "
+                                  "touch where two vertices share a position are counted apart)";
+  doc["overlap_test"] = "signed distance of every vertex of one mesh to the other (unit tissues, bones "
+                        "and fat apart from each other; everything inside the body; bones among "
+                        "themselves not tested)";
+  doc["meshes"] = meshJson;
+  doc["meshes_failed"] = meshesFailed;
+  doc["overlaps"] = overlaps;
+  doc["pairs_checked"] = pairsChecked;
+  doc["passed"] = meshesFailed == 0 && overlaps.empty();
+  doc["picture"] = rendered ? "unit.png" : "";
+  doc["warnings"] = warnings;
+  doc["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  doc["seconds_parts"] = { { "reading_and_self_intersections", selfSeconds }, { "overlaps", overlapSeconds } };
+  writeJsonReport(job.outputFolder / "checks.json", doc);
+
+  log << "checked " << meshes.size() << " meshes of " << job.modelFolder.string() << ": " << meshesFailed
+      << " failed (open, not manifold or crossing itself); " << pairsChecked << " pairs of meshes, "
+      << overlaps.size() << " overlapping\n";
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+  {
+    const MeshCheckFigures& f = figures[i];
+    if (!f.passed())
+    {
+      log << "  " << meshes[i].name << " (" << meshes[i].file << "): "
+          << (!f.properties.closed ? std::to_string(f.properties.boundaryEdges) + " boundary edges, " : "")
+          << (!f.properties.manifold ? "not manifold, " : "")
+          << (f.self.pairs > f.self.touching
+                 ? std::to_string(f.self.pairs - f.self.touching) + " pairs of triangles crossing, the first at " +
+                   where(f.self.firstCrossing)
+                 : std::string())
+          << "\n";
+    }
+  }
+  for (const auto& o : overlaps)
+  {
+    log << "  " << o["vertices"].get<std::size_t>() << " vertices of " << o["mesh"].get<std::string>()
+        << (o["rule"] == "inside" ? " outside " : " inside ") << o["other"].get<std::string>() << ", by up to "
+        << o["deepest_mm"].get<double>() << " mm at "
+        << where(Eigen::Vector3d(o["where_lps_mm"][0].get<double>(), o["where_lps_mm"][1].get<double>(),
+             o["where_lps_mm"][2].get<double>())) << "\n";
+  }
+  for (const auto& w : warnings)
+  {
+    log << "warning: " << w << "\n";
+  }
+  return doc;
+}
+
+} // namespace gravida
