@@ -160,6 +160,12 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
     if (f.self.pairs > f.self.touching)
     {
       m["first_crossing_lps_mm"] = point(f.self.firstCrossing);
+      nlohmann::json where = nlohmann::json::array();
+      for (const auto& c : f.self.crossings)
+      {
+        where.push_back(point(c));
+      }
+      m["crossings_lps_mm"] = where; // the first 100 pairs' centres
     }
     meshJson.push_back(m);
   }

@@ -69,7 +69,7 @@ SelfIntersectionReport selfIntersections(const TriangleMesh& mesh, bool asSoup)
       for (const Point& q : b)
         touch = touch || p == q;
     report.touching += touch ? 1 : 0;
-    if (!touch && !located)
+    if (!touch)
     {
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (const auto* t : { &a, &b })
@@ -79,8 +79,15 @@ SelfIntersectionReport selfIntersections(const TriangleMesh& mesh, bool asSoup)
           c += Eigen::Vector3d(p.x(), p.y(), p.z()) / double(a.size() + b.size());
         }
       }
-      report.firstCrossing = c;
-      located = true;
+      if (!located)
+      {
+        report.firstCrossing = c;
+        located = true;
+      }
+      if (report.crossings.size() < SelfIntersectionReport::listed)
+      {
+        report.crossings.push_back(c);
+      }
     }
   }
   return report;

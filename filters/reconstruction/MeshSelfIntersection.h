@@ -7,6 +7,7 @@
 #include "TriangleMesh.h"
 
 #include <cstddef>
+#include <vector>
 
 namespace gravida
 {
@@ -21,6 +22,9 @@ struct SelfIntersectionReport
   /// Where the first pair that does not touch lies (the centroid of its two triangles), when
   /// there is one (pairs > touching).
   Eigen::Vector3d firstCrossing{ 0, 0, 0 };
+  /// The centres of the crossing pairs (those that do not touch), the first `listed` of them.
+  static constexpr std::size_t listed = 100;
+  std::vector<Eigen::Vector3d> crossings;
 };
 
 /// The pairs of triangles of `mesh` that intersect each other. A mesh that is not manifold is not
