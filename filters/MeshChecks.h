@@ -54,7 +54,10 @@ WrongSide pointsOnWrongSide(const std::vector<Eigen::Vector3d>& points, const Tr
 /// every voxel that a triangle's box (grown by the tolerance) meets is marked. A point in an
 /// unmarked voxel has no surface within the tolerance between it and the voxel's centre, so it is
 /// on the centre's side by more than the tolerance; only points in marked voxels, and the points
-/// on the wrong side (for their depth), are queried. The same answer as pointsOnWrongSide.
+/// on the wrong side (for their depth), are queried. The same answer as pointsOnWrongSide for a
+/// mesh that does not cross itself; for one that does, a point far from the surface is inside where
+/// the winding number says so (as the voxel model takes it), which the sign of the distance to
+/// the closest triangle may contradict (a fold of skin through the belly).
 class MeshSideTest
 {
 public:

@@ -440,32 +440,57 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
         }
         // The wall: where the ray leaves the uterus grown by `wall` (the spine may lie behind the
         // uterus: the ray first enters it, then leaves it).
-        double t = 0;
-        bool entered = false, found = false;
-        for (int step = 0; step < 800 && t < r + o.maxMatchDistance; ++step)
+        auto exitAlong = [&](const Vec& u)
         {
-          const double d = uterusDistance.signedDistance(origin + t * dir) - wall;
-          if (!entered)
+          double t = 0;
+          bool entered = false;
+          for (int step = 0; step < 800 && t < r + o.maxMatchDistance; ++step)
           {
-            if (d < 0)
+            const double d = uterusDistance.signedDistance(origin + t * u) - wall;
+            if (!entered)
             {
-              entered = true;
-              continue;
+              if (d < 0)
+              {
+                entered = true;
+                continue;
+              }
+              t += std::max(0.25, d);
             }
-            t += std::max(0.25, d);
-          }
-          else
-          {
-            if (d >= 0)
+            else
             {
-              found = true;
-              break;
+              if (d >= 0)
+              {
+                return t;
+              }
+              t += std::max(0.25, -d);
             }
-            t += std::max(0.25, -d);
           }
-        }
-        if (found && t > r)
+          return -1.0;
+        };
+        double t = exitAlong(dir);
+        if (t > r)
         {
+          // The skin between this vertex and its neighbours must clear the uterus too (a bump of
+          // it, the fetal feet under the fundus, may rise between two rays once the skin is
+          // stretched over it): the farthest exit of six rays wallSpread mm around, along this
+          // one, but no more than wallSpread beyond its own exit (a ray that grazes another part
+          // of the uterus, a breech's lower pole beside the hip bones, leaves it much farther out,
+          // and pushing the skin there folded it).
+          if (o.wallSpread > 0)
+          {
+            const double own = t;
+            const Vec e1 = dir.unitOrthogonal(), e2 = dir.cross(e1);
+            for (int j = 0; j < 6; ++j)
+            {
+              const double angle = j * M_PI / 3;
+              const Vec u = (dir + o.wallSpread / t * (std::cos(angle) * e1 + std::sin(angle) * e2)).normalized();
+              const double tj = exitAlong(u);
+              if (tj > 0)
+              {
+                t = std::max(t, std::min(own + o.wallSpread, tj * u.dot(dir)));
+              }
+            }
+          }
           wallTarget[k] = origin + t * dir;
           hasWallTarget[k] = 1;
         }
@@ -525,9 +550,20 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
       Vec d = Vec::Zero();
       if (f >= 0 && bulkWeight[k] > 0)
       {
-        // Where the bulk fades out (the field of view's border), the target fades to staying.
+        // Where the bulk fades out (the field of view's border), the target fades to staying;
+        // but never short of the uterus grown by the wall along the same ray (the fundus's top,
+        // near the image's border, stuck out of a body that followed a faded bulk).
         w = facing[k];
         d = bulkWeight[k] * (bulkTarget[k] - body.points[k]);
+        if (hasWallTarget[k])
+        {
+          const Vec dir = (wallTarget[k] - spinePoint(body.points[k])).normalized();
+          if ((wallTarget[k] - body.points[k] - d).dot(dir) > 0)
+          {
+            w = 1;
+            d = wallTarget[k] - body.points[k];
+          }
+        }
       }
       else if (f >= 0 && wallActive[k])
       {

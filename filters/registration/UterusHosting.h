@@ -110,6 +110,10 @@ struct UterusHostingOptions
   /// mm: untargeted skin moves with the skin this close in space (0: off), so that two sheets
   /// close together (a breast over the belly) do not pass through each other.
   double sheetRadius = 30;
+  /// mm: a wall target clears the uterus grown by the wall also on six rays this far around its
+  /// own (at the target's distance), so that the skin between the vertices clears it (0: its ray
+  /// alone).
+  double wallSpread = 12;
 
   void validate() const;
 };

@@ -167,6 +167,46 @@ TEST(UterusHosting, FollowsTheMaternalBulkInsideTheFieldOfView)
   EXPECT_EQ(selfIntersections(deformed).pairs, 0u);
 }
 
+// Where the bulk fades towards the field of view's border (its top cut at z = 45), the faded
+// target (at z = 30 two thirds of the way from the body's r 100 to the bulk's r 130: r 119) lies
+// short of the uterus grown by the wall (r 124 + 5 there): the wall wins along the same ray, so
+// the uterus keeps its wall up to the border (before, the fundus of a 32-week unit stuck out of
+// the skin by 12.5 mm there).
+TEST(UterusHosting, TheWallHoldsWhereTheBulkFadesAtTheBorder)
+{
+  const TriangleMesh body = ball(Vec::Zero(), 100);
+  const TriangleMesh uterus = ball(Vec(0, -70, 30), 50, 2.0);
+  const Box3 view{ Vec(-200, -200, -200), Vec(200, 10, 45) };
+  const TriangleMesh bulkMesh = cutBall(Vec::Zero(), 130, view);
+  const BulkSkin bulk = extractBulkSkin({ &bulkMesh }, { &uterus });
+  ASSERT_TRUE(bulk.cut[5]); // the top
+  UterusHostingOptions o;
+  o.spineDepth = 20;
+  o.fixedBeyond = 400;
+  o.aboveFundus = 200; // only the view's border fades the bulk
+  UterusHostingReport report;
+  const double wall = 5;
+  const auto moved = hostUterus(body, {}, uterus, &bulk, wall, o, &report);
+  TriangleMesh deformed = body;
+  deformed.points = moved;
+  const TriangleMeshDistance skin(deformed);
+  double shallowest = 1e300;
+  Vec where = Vec::Zero();
+  for (const auto& p : uterus.points)
+  {
+    const double depth = -skin.signedDistance(p);
+    if (depth < shallowest)
+    {
+      shallowest = depth;
+      where = p;
+    }
+  }
+  EXPECT_GT(shallowest, wall - 2.5) << "at " << where.transpose() << "; wall targets " << report.wallTargets
+                                    << ", bulk targets " << report.bulkTargets << ", rounds " << report.rounds
+                                    << ", largest move " << report.maxDisplacement;
+  EXPECT_EQ(selfIntersections(deformed).pairs, 0u);
+}
+
 // Head, neck and arms (HostingExcluded) never move, whatever the targets.
 TEST(UterusHosting, ExcludedPointsStay)
 {
