@@ -138,12 +138,9 @@ WrongSide MeshSideTest::wrongSide(const std::vector<Eigen::Vector3d>& points, bo
         bool known = false, inside = false;
         if (!inGrid)
         {
-          known = true; // beyond the box by more than half a voxel, which is more than the tolerance
+          // Beyond the box by more than a voxel and a half, which is more than the tolerance.
+          known = 1.5 * Spacing > Tolerance;
           inside = false;
-          if (!(Spacing / 2 > Tolerance))
-          {
-            known = false;
-          }
         }
         else
         {
@@ -159,7 +156,9 @@ WrongSide MeshSideTest::wrongSide(const std::vector<Eigen::Vector3d>& points, bo
           continue; // on the right side by more than the tolerance
         }
         ++l.queries;
-        const double d = Distance->signedDistance(p);
+        // Known to be on the wrong side (an unmarked voxel, by the winding number): its depth is its
+        // distance; near the surface the sign of the distance decides.
+        const double d = known ? (inside ? -1 : 1) * Distance->closest(p).distance : Distance->signedDistance(p);
         const double wrong = mustBeInside ? d : -d;
         if (wrong > Tolerance)
         {

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -25,11 +26,13 @@ struct MeshCheckFigures
 {
   MeshProperties properties;    ///< closed, manifold, boundary and non-manifold edges, ...
   SelfIntersectionReport self;  ///< CGAL's self_intersections (checked only when manifold)
-  /// Closed, manifold and no pair of triangles crossing (pairs that only touch at a vertex's
-  /// place, two vertices at one position, are reported but not counted as crossing).
+  /// Closed, manifold, consistently oriented outward and no pair of triangles crossing (pairs
+  /// that only touch at a vertex's place, two vertices at one position, are reported but not
+  /// counted as crossing).
   bool passed() const
   {
-    return properties.closed && properties.manifold && self.checked && self.pairs == self.touching;
+    return properties.closed && properties.manifold && properties.consistentlyOriented &&
+      properties.signedVolume > 0 && self.checked && self.pairs == self.touching;
   }
 };
 
@@ -54,10 +57,12 @@ WrongSide pointsOnWrongSide(const std::vector<Eigen::Vector3d>& points, const Tr
 /// every voxel that a triangle's box (grown by the tolerance) meets is marked. A point in an
 /// unmarked voxel has no surface within the tolerance between it and the voxel's centre, so it is
 /// on the centre's side by more than the tolerance; only points in marked voxels, and the points
-/// on the wrong side (for their depth), are queried. The same answer as pointsOnWrongSide for a
-/// mesh that does not cross itself; for one that does, a point far from the surface is inside where
-/// the winding number says so (as the voxel model takes it), which the sign of the distance to
-/// the closest triangle may contradict (a fold of skin through the belly).
+/// on the wrong side (for their depth), are queried. The mesh must be closed and oriented outward.
+/// The same answer as pointsOnWrongSide for a mesh that does not cross itself; for one that does,
+/// a point in an unmarked voxel is inside where the winding number says so (as the voxel model
+/// takes it; its depth is its distance to the surface), a point near the surface where the sign
+/// of its distance to the closest triangle says so: under a fold of skin through the belly the
+/// two may disagree.
 class MeshSideTest
 {
 public:
@@ -66,8 +71,8 @@ public:
   ~MeshSideTest();
   const MeshProperties& properties() const { return Properties; }
   WrongSide wrongSide(const std::vector<Eigen::Vector3d>& points, bool mustBeInside) const;
-  /// Points the last calls had to query (for the tests and the benchmarks).
-  std::size_t queries() const { return Queries; }
+  /// Points the calls so far had to query (for the tests and the benchmarks).
+  std::size_t queries() const { return Queries.load(); }
 
 private:
   MeshProperties Properties;
@@ -77,7 +82,7 @@ private:
   double Spacing = 1;
   std::array<int, 3> Size{ { 0, 0, 0 } };
   std::vector<std::uint8_t> Inside, Marked;
-  mutable std::size_t Queries = 0;
+  mutable std::atomic<std::size_t> Queries{ 0 };
 };
 
 /// The points within `margin` of the box of `bounds` that are not exactly (bit for bit) one of

@@ -76,6 +76,27 @@ std::string base64(const std::string& bytes)
   return o;
 }
 
+// "(x, y, z)" of a JSON point in whole millimetres, "(?)" when it is not one.
+std::string pointText(const nlohmann::json& doc, const char* key)
+{
+  const auto it = doc.find(key);
+  if (it == doc.end() || !it->is_array() || it->size() != 3 || !(*it)[0].is_number() || !(*it)[1].is_number() ||
+    !(*it)[2].is_number())
+  {
+    return "(?)";
+  }
+  return "(" + num((*it)[0].get<double>(), 0) + ", " + num((*it)[1].get<double>(), 0) + ", " +
+    num((*it)[2].get<double>(), 0) + ")";
+}
+
+// A JSON list by its key, empty when it is missing or not a list.
+const nlohmann::json& list(const nlohmann::json& doc, const char* key)
+{
+  static const nlohmann::json none = nlohmann::json::array();
+  const auto it = doc.find(key);
+  return it != doc.end() && it->is_array() ? *it : none;
+}
+
 std::string picture(const fs::path& png, const std::string& caption)
 {
   std::ifstream in(png, std::ios::binary);
@@ -152,11 +173,13 @@ std::vector<ReportCheck> buildChecks(const fs::path& folder, const SceneDescript
       "least " + num(wall) + " mm, median " + num(number(c["abdominal_wall_mm"], "skin_to_uterus_median")) + " mm" });
     const double rms = number(embed["registration"], "rms_mm");
     checks.push_back({ "registration residual (RMS under 5 mm)", rms < 5, num(rms, 3) + " mm" });
+    // With the check stage, its CGAL test of the final body (below) stands for embed's finding.
+    const bool checkStage = fs::exists(folder / "check" / "checks.json");
     for (const auto& w : embed["warnings"])
     {
-      if (fs::exists(folder / "check" / "checks.json"))
+      if (checkStage)
       {
-        break; // the check stage's CGAL test of the final body below
+        break;
       }
       const std::string s = w.get<std::string>();
       if (s.find("crosses itself") != std::string::npos)
@@ -193,45 +216,48 @@ std::vector<ReportCheck> buildChecks(const fs::path& folder, const SceneDescript
     // The final model's meshes (the check stage): one line per kind of check, the failures named.
     std::string open, crossing;
     std::size_t meshes = 0, touching = 0;
-    for (const auto& m : meshChecks["meshes"])
+    for (const auto& m : list(meshChecks, "meshes"))
     {
       ++meshes;
       const std::string name = m.value("name", "?");
-      if (!m.value("closed", false) || !m.value("manifold", false))
+      if (!m.value("closed", false) || !m.value("manifold", false) || !m.value("oriented_outward", true))
       {
         open += (open.empty() ? "" : "; ") + name + ": " + std::to_string(m.value("boundary_edges", 0)) +
-          " boundary edges, " + std::to_string(m.value("non_manifold_edges", 0)) + " non-manifold edges";
+          " boundary edges, " + std::to_string(m.value("non_manifold_edges", 0)) + " non-manifold edges" +
+          (m.value("oriented_outward", true) ? "" : ", not oriented outward");
       }
       const std::size_t pairs = m.value("self_intersecting_pairs", std::size_t(0)),
                         touch = m.value("touching_pairs", std::size_t(0));
       touching += touch;
       if (pairs > touch)
       {
-        const auto& at = m["first_crossing_lps_mm"];
         crossing += (crossing.empty() ? "" : "; ") + name + ": " + std::to_string(pairs - touch) +
-          " pairs, the first near (" + num(at[0].get<double>(), 0) + ", " + num(at[1].get<double>(), 0) + ", " +
-          num(at[2].get<double>(), 0) + ") mm";
+          " pairs, the first near " + pointText(m, "first_crossing_lps_mm") + " mm";
       }
       else if (!m.value("self_intersection_checked", false))
       {
         crossing += (crossing.empty() ? "" : "; ") + name + ": not checked (not manifold)";
       }
     }
-    checks.push_back({ "every mesh of the model is closed and manifold", open.empty(),
+    checks.push_back({ "every mesh of the model is closed, manifold and oriented outward", open.empty(),
       open.empty() ? std::to_string(meshes) + " meshes" : open });
     checks.push_back({ "no mesh crosses itself (CGAL self_intersections)", crossing.empty(),
       crossing.empty() ? std::to_string(meshes) + " meshes" +
           (touching ? ", " + std::to_string(touching) + " pairs of triangles touching at a point" : "")
                        : crossing });
     std::string inside, outside;
-    for (const auto& o : meshChecks["overlaps"])
+    for (const auto& o : list(meshChecks, "overlaps"))
     {
-      const auto& at = o["where_lps_mm"];
       std::string& to = o.value("rule", "") == "inside" ? outside : inside;
       to += (to.empty() ? "" : "; ") + std::to_string(o.value("vertices", 0)) + " vertices of " + o.value("mesh", "?") +
         (o.value("rule", "") == "inside" ? " outside " : " inside ") + o.value("other", "?") + ", by up to " +
-        num(number(o, "deepest_mm"), 2) + " mm near (" + num(at[0].get<double>(), 0) + ", " +
-        num(at[1].get<double>(), 0) + ", " + num(at[2].get<double>(), 0) + ")";
+        num(number(o, "deepest_mm"), 2) + " mm near " + pointText(o, "where_lps_mm");
+    }
+    const std::size_t untested = list(meshChecks, "pairs_not_tested").size();
+    if (untested > 0)
+    {
+      inside += (inside.empty() ? "" : "; ") + std::to_string(untested) +
+        " pairs not tested (a mesh not closed, manifold and oriented)";
     }
     checks.push_back({ "no tissue inside another (unit, bones, fat)", inside.empty(),
       inside.empty() ? std::to_string(meshChecks.value("pairs_checked", 0)) + " pairs of meshes" : inside });
@@ -420,7 +446,7 @@ void writeBuildReport(const fs::path& folder, const nlohmann::json& build, const
       << html(meshChecks.value("overlap_test", "")) << "</p>\n<table><tr><th>mesh</th><th>triangles</th>"
          "<th>components</th><th>closed</th><th>manifold</th><th>crossing pairs</th><th>touching pairs</th>"
          "<th>volume (ml)</th></tr>\n";
-    for (const auto& m : meshChecks["meshes"])
+    for (const auto& m : list(meshChecks, "meshes"))
     {
       const bool ok = m.value("passed", false);
       h << "<tr" << (ok ? "" : " class=\"fail\"") << "><td>" << html(m.value("name", "")) << "</td><td>"

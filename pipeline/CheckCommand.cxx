@@ -54,7 +54,7 @@ std::string where(const Eigen::Vector3d& p)
 }
 
 // A picture needs no more than some 60 000 triangles a mesh (the reconstruction's have up to a
-// million): vertex clustering, as the workstation's 3-D view.
+// million): vertex clustering, as the workstation's 3-D view (not for the translucent skin).
 vtkSmartPointer<vtkPolyData> forDisplay(const TriangleMesh& mesh)
 {
   constexpr std::size_t most = 60000;
@@ -108,21 +108,20 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
   read.readCollision = false;
   const WomanModel model = readModelFolder(job.modelFolder, read);
   const TriangleMesh fat = fatLayerSurface(model);
-  std::filesystem::create_directories(job.outputFolder);
 
   std::vector<CheckedMesh> meshes;
   meshes.push_back({ "the body", "body.vtp", Part::Body, &model.body });
   for (const auto& m : model.ufu)
   {
-    meshes.push_back({ m.name, "ufu/" + m.name, Part::Unit, &m.mesh });
+    meshes.push_back({ m.name, "ufu/" + fileStemForTissue(m.name) + ".vtp", Part::Unit, &m.mesh });
   }
   for (const auto& b : model.skeleton)
   {
-    meshes.push_back({ "bone " + b.name, "skeleton/" + b.name, Part::Bone, &b.mesh });
+    meshes.push_back({ "bone " + b.name, "skeleton/" + fileStemForTissue(b.name) + ".vtp", Part::Bone, &b.mesh });
   }
   if (!fat.empty())
   {
-    meshes.push_back({ "the fat layer", model.fatTetrahedra.empty() ? "fat/outer.vtp" : "fat/fat.vtu",
+    meshes.push_back({ "the fat layer", model.fatTetrahedra.empty() ? "fat/outer.vtp + fat/inner.vtp" : "fat/fat.vtu",
       Part::Fat, &fat });
   }
 
@@ -149,6 +148,7 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
       { "components", f.properties.components },
       { "closed", f.properties.closed },
       { "manifold", f.properties.manifold },
+      { "oriented_outward", f.properties.consistentlyOriented && f.properties.signedVolume > 0 },
       { "boundary_edges", f.properties.boundaryEdges },
       { "non_manifold_edges", f.properties.nonManifoldEdges },
       { "non_manifold_vertices", f.properties.nonManifoldVertices },
@@ -180,14 +180,28 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
   {
     bounds[i] = figures[i].properties;
   }
+  // The side test needs a closed, outward mesh: an inward one is turned (the figures above
+  // report it), an open or non-manifold one is not tested against (its pairs are listed as such).
+  auto testable = [&](std::size_t i)
+  { return figures[i].properties.closed && figures[i].properties.manifold && figures[i].properties.consistentlyOriented; };
   auto sideOf = [&](std::size_t i) -> const MeshSideTest&
   {
     if (!side[i])
     {
-      side[i] = std::make_unique<MeshSideTest>(*meshes[i].mesh, job.tolerance);
+      if (figures[i].properties.signedVolume < 0)
+      {
+        TriangleMesh outward = *meshes[i].mesh;
+        flipOrientation(outward);
+        side[i] = std::make_unique<MeshSideTest>(outward, job.tolerance);
+      }
+      else
+      {
+        side[i] = std::make_unique<MeshSideTest>(*meshes[i].mesh, job.tolerance);
+      }
     }
     return *side[i];
   };
+  nlohmann::json untested = nlohmann::json::array();
   auto boxesMeet = [&](std::size_t a, std::size_t b)
   {
     return (bounds[a].boundsMin.array() <= bounds[b].boundsMax.array() + job.tolerance).all() &&
@@ -211,6 +225,12 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
       if (!inside && !apart)
       {
         continue; // the body in nothing; bones may touch or interlock
+      }
+      if (!testable(b))
+      {
+        untested.push_back({ { "mesh", meshes[a].name }, { "other", meshes[b].name },
+          { "why", "the other mesh is not closed, manifold and consistently oriented" } });
+        continue;
       }
       if (apart && !boxesMeet(a, b))
       {
@@ -242,6 +262,7 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - selfSeconds;
   bool rendered = false;
   std::vector<std::string> warnings;
+  std::filesystem::create_directories(job.outputFolder); // everything computed: now write
   if (job.render)
   {
     const char* display = std::getenv("DISPLAY");
@@ -252,8 +273,15 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
     else if (!model.ufu.empty())
     {
       reportProgress(progress, 0.95, "picture");
-      renderUnit(model, job.renderSize, job.outputFolder / "unit.png");
-      rendered = true;
+      try
+      {
+        renderUnit(model, job.renderSize, job.outputFolder / "unit.png");
+        rendered = true;
+      }
+      catch (const std::exception& e)
+      {
+        warnings.push_back(std::string("unit.png not rendered: ") + e.what()); // the checks stand
+      }
     }
   }
   nlohmann::json doc;
@@ -269,7 +297,8 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
   doc["meshes_failed"] = meshesFailed;
   doc["overlaps"] = overlaps;
   doc["pairs_checked"] = pairsChecked;
-  doc["passed"] = meshesFailed == 0 && overlaps.empty();
+  doc["pairs_not_tested"] = untested;
+  doc["passed"] = meshesFailed == 0 && overlaps.empty() && untested.empty();
   doc["picture"] = rendered ? "unit.png" : "";
   doc["warnings"] = warnings;
   doc["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -287,6 +316,8 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
       log << "  " << meshes[i].name << " (" << meshes[i].file << "): "
           << (!f.properties.closed ? std::to_string(f.properties.boundaryEdges) + " boundary edges, " : "")
           << (!f.properties.manifold ? "not manifold, " : "")
+          << (f.properties.manifold && (!f.properties.consistentlyOriented || f.properties.signedVolume <= 0)
+                 ? "not oriented outward, " : "")
           << (f.self.pairs > f.self.touching
                  ? std::to_string(f.self.pairs - f.self.touching) + " pairs of triangles crossing, the first at " +
                    where(f.self.firstCrossing)

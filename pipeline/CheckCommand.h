@@ -28,7 +28,8 @@ struct CheckJob
 
 /// Reads the model, checks it, writes OUT/checks.json (and unit.png); returns checks.json's
 /// document ("passed": every check passed). Throws IOError naming the folder or file for bad
-/// input (a missing or unreadable model, an open mesh), before anything is written.
+/// input (a missing or unreadable model, an open tissue mesh); nothing is written before every
+/// check is done, and a picture that cannot be drawn is a warning in checks.json.
 nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const ProgressCallback& progress = {});
 
 } // namespace gravida

@@ -217,6 +217,10 @@ void UterusHostingOptions::validate() const
   {
     throw std::invalid_argument("at least one correspondence round is needed");
   }
+  if (!(wallSpread >= 0) || !std::isfinite(wallSpread))
+  {
+    throw std::invalid_argument("the wall's spread must be 0 or more mm");
+  }
 }
 
 std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
@@ -483,7 +487,7 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
             for (int j = 0; j < 6; ++j)
             {
               const double angle = j * M_PI / 3;
-              const Vec u = (dir + o.wallSpread / t * (std::cos(angle) * e1 + std::sin(angle) * e2)).normalized();
+              const Vec u = (dir + o.wallSpread / own * (std::cos(angle) * e1 + std::sin(angle) * e2)).normalized();
               const double tj = exitAlong(u);
               if (tj > 0)
               {
@@ -551,8 +555,9 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
       if (f >= 0 && bulkWeight[k] > 0)
       {
         // Where the bulk fades out (the field of view's border), the target fades to staying;
-        // but never short of the uterus grown by the wall along the same ray (the fundus's top,
-        // near the image's border, stuck out of a body that followed a faded bulk).
+        // but never short of the uterus grown by the wall along the same ray, wherever the bulk
+        // is followed (the wall is a minimum: the fundus's top, near the image's border, stuck
+        // out of a body that followed a faded bulk).
         w = facing[k];
         d = bulkWeight[k] * (bulkTarget[k] - body.points[k]);
         if (hasWallTarget[k])

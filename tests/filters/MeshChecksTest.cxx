@@ -50,7 +50,7 @@ TEST(MeshChecks, ABallReachingIntoAnotherHasItsCapInsideIt)
     bInA += (p - Eigen::Vector3d(12, 0, 0)).norm() < 4;
   }
   EXPECT_LE(wrongSide(b, a, false).vertices, bInA);
-  // Apart by 1 mm: nothing inside, and the box filter asks nothing.
+  // Apart by 1 mm: nothing inside.
   EXPECT_EQ(wrongSide(sphereAt({ 15, 0, 0 }, 4, 4), b, false).vertices, 0u);
 }
 
@@ -72,6 +72,39 @@ TEST(MeshChecks, InsideTheBodyAndOnItsSurface)
   EXPECT_GE(w.vertices, beyond);
   EXPECT_NEAR(w.deepest, 2.0, 0.05);
   EXPECT_NEAR(w.where.z(), 12.0, 1e-9);
+}
+
+TEST(MeshChecks, TheVoxelisedSideTestGivesTheSameAnswersWithFewerQueries)
+{
+  // A cloud of points around a ball (inside, outside, near its surface, beyond its box): the
+  // voxelised test counts the same points on each wrong side, as deep, as the query of every point.
+  const TriangleMesh b = sphereAt({ 1, 2, 3 }, 10, 4);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = -15; i <= 15; ++i)
+    for (int j = -15; j <= 15; ++j)
+      for (int k = -15; k <= 15; ++k)
+        points.push_back(Eigen::Vector3d(1 + 1.37 * i, 2 + 1.41 * j, 3 + 1.29 * k));
+  const TriangleMeshDistance d(b);
+  const MeshProperties box = computeMeshProperties(b);
+  for (const double tolerance : { 1e-3, 0.5 })
+  {
+    const MeshSideTest side(b, tolerance, 20000); // a coarse grid: about 1.3 mm voxels
+    for (const bool mustBeInside : { false, true })
+    {
+      const std::size_t before = side.queries();
+      const WrongSide exact = pointsOnWrongSide(points, d, box, mustBeInside, tolerance);
+      const WrongSide fast = side.wrongSide(points, mustBeInside);
+      EXPECT_EQ(fast.vertices, exact.vertices) << tolerance << " " << mustBeInside;
+      EXPECT_NEAR(fast.deepest, exact.deepest, 1e-9);
+      EXPECT_GT(exact.vertices, 1000u);
+      if (!mustBeInside)
+      {
+        // The points outside the ball (nine in ten) are answered by the grid; those inside are
+        // queried for their depth, and those near the surface.
+        EXPECT_LT(side.queries() - before, points.size() / 4);
+      }
+    }
+  }
 }
 
 TEST(MeshChecks, SharedVerticesAreNotQueriedAndTheBoxBoundsTheRest)

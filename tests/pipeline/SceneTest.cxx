@@ -340,7 +340,7 @@ TEST(CheckStage, OverlapsAndPartsOutsideTheBodyAreFoundAndTheReportSaysSo)
   {
     checks[c.name] = c;
   }
-  EXPECT_TRUE(checks.at("every mesh of the model is closed and manifold").passed);
+  EXPECT_TRUE(checks.at("every mesh of the model is closed, manifold and oriented outward").passed);
   EXPECT_TRUE(checks.at("no mesh crosses itself (CGAL self_intersections)").passed);
   EXPECT_FALSE(checks.at("no tissue inside another (unit, bones, fat)").passed);
   EXPECT_NE(checks.at("no tissue inside another (unit, bones, fat)").detail.find("amniotic fluid inside placenta"),
@@ -352,7 +352,20 @@ TEST(CheckStage, OverlapsAndPartsOutsideTheBodyAreFoundAndTheReportSaysSo)
   job.modelFolder = dir / "missing";
   job.outputFolder = dir / "check-missing";
   EXPECT_THROW(runCheckJob(job, log), IOError);
-  EXPECT_FALSE(fs::exists(dir / "check-missing" / "checks.json"));
+  EXPECT_FALSE(fs::exists(dir / "check-missing"));
+  // A bone turned inside out fails its own check and is still tested against, turned outward.
+  flipOrientation(m.skeleton[0].mesh);
+  writeModelFolder(dir / "inward", m);
+  job.modelFolder = dir / "inward";
+  job.outputFolder = dir / "check-inward";
+  const nlohmann::json inward = runCheckJob(job, log);
+  EXPECT_EQ(inward["meshes_failed"].get<int>(), 1);
+  for (const auto& mesh : inward["meshes"])
+  {
+    EXPECT_EQ(mesh["oriented_outward"].get<bool>(), mesh["name"] != "bone sacrum") << mesh["name"];
+  }
+  EXPECT_EQ(inward["overlaps"].size(), 3u) << inward["overlaps"].dump();
+  EXPECT_EQ(inward["meshes"][4]["file"], "skeleton/sacrum.vtp");
 }
 
 TEST(Cohort, TheGridExpandsFirstKeySlowestAndNothingIsWrittenForABadVariant)
