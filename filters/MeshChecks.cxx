@@ -17,10 +17,9 @@ MeshCheckFigures checkMesh(const TriangleMesh& mesh)
 {
   MeshCheckFigures f;
   f.properties = computeMeshProperties(mesh);
-  if (f.properties.manifold)
-  {
-    f.self = selfIntersections(mesh);
-  }
+  // A mesh that is not manifold (a layer of tetrahedra pinched to an edge at its rim) is checked
+  // as a soup: its points duplicated where it is not, the triangles that met there touching.
+  f.self = selfIntersections(mesh, !f.properties.manifold);
   return f;
 }
 

@@ -25,7 +25,7 @@ class TriangleMeshDistance;
 struct MeshCheckFigures
 {
   MeshProperties properties;    ///< closed, manifold, boundary and non-manifold edges, ...
-  SelfIntersectionReport self;  ///< CGAL's self_intersections (checked only when manifold)
+  SelfIntersectionReport self;  ///< CGAL's self_intersections (a mesh that is not manifold as a soup)
   /// Closed, manifold, consistently oriented outward and no pair of triangles crossing (pairs
   /// that only touch at a vertex's place, two vertices at one position, are reported but not
   /// counted as crossing).

@@ -257,7 +257,7 @@ std::vector<ReportCheck> buildChecks(const fs::path& folder, const SceneDescript
     if (untested > 0)
     {
       inside += (inside.empty() ? "" : "; ") + std::to_string(untested) +
-        " pairs not tested (a mesh not closed, manifold and oriented)";
+        " pairs not tested (a mesh not closed or not consistently oriented)";
     }
     checks.push_back({ "no tissue inside another (unit, bones, fat)", inside.empty(),
       inside.empty() ? std::to_string(meshChecks.value("pairs_checked", 0)) + " pairs of meshes" : inside });

@@ -148,7 +148,7 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
       { "components", f.properties.components },
       { "closed", f.properties.closed },
       { "manifold", f.properties.manifold },
-      { "oriented_outward", f.properties.consistentlyOriented && f.properties.signedVolume > 0 },
+      { "oriented_outward", f.properties.inconsistentEdges == 0 && f.properties.signedVolume > 0 },
       { "boundary_edges", f.properties.boundaryEdges },
       { "non_manifold_edges", f.properties.nonManifoldEdges },
       { "non_manifold_vertices", f.properties.nonManifoldVertices },
@@ -180,15 +180,17 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
   {
     bounds[i] = figures[i].properties;
   }
-  // The side test needs a closed, outward mesh: an inward one is turned (the figures above
-  // report it), an open or non-manifold one is not tested against (its pairs are listed as such).
+  // The side test needs a closed mesh of one orientation: an inward one is turned (the figures
+  // above report it); one with boundary edges or edges whose triangles disagree is not tested
+  // against (its pairs are listed as such). A mesh pinched to an edge (four triangles there, a
+  // fat layer's rim) still has an inside.
   auto testable = [&](std::size_t i)
-  { return figures[i].properties.closed && figures[i].properties.manifold && figures[i].properties.consistentlyOriented; };
+  { return figures[i].properties.boundaryEdges == 0 && figures[i].properties.inconsistentEdges == 0; };
   auto sideOf = [&](std::size_t i) -> const MeshSideTest&
   {
     if (!side[i])
     {
-      if (figures[i].properties.signedVolume < 0)
+      if (figures[i].properties.signedVolume < 0) // inward: turned
       {
         TriangleMesh outward = *meshes[i].mesh;
         flipOrientation(outward);
@@ -229,7 +231,7 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
       if (!testable(b))
       {
         untested.push_back({ { "mesh", meshes[a].name }, { "other", meshes[b].name },
-          { "why", "the other mesh is not closed, manifold and consistently oriented" } });
+          { "why", "the other mesh is not closed or not consistently oriented" } });
         continue;
       }
       if (apart && !boxesMeet(a, b))
@@ -314,10 +316,11 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
     if (!f.passed())
     {
       log << "  " << meshes[i].name << " (" << meshes[i].file << "): "
-          << (!f.properties.closed ? std::to_string(f.properties.boundaryEdges) + " boundary edges, " : "")
-          << (!f.properties.manifold ? "not manifold, " : "")
-          << (f.properties.manifold && (!f.properties.consistentlyOriented || f.properties.signedVolume <= 0)
-                 ? "not oriented outward, " : "")
+          << (f.properties.boundaryEdges > 0 ? std::to_string(f.properties.boundaryEdges) + " boundary edges, " : "")
+          << (!f.properties.manifold ? "not manifold (" + std::to_string(f.properties.nonManifoldEdges) +
+                 " edges in more than two triangles, " + std::to_string(f.properties.nonManifoldVertices) +
+                 " pinched vertices), " : "")
+          << (f.properties.inconsistentEdges > 0 || f.properties.signedVolume <= 0 ? "not oriented outward, " : "")
           << (f.self.pairs > f.self.touching
                  ? std::to_string(f.self.pairs - f.self.touching) + " pairs of triangles crossing, the first at " +
                    where(f.self.firstCrossing)
