@@ -69,7 +69,6 @@ public:
   /// `voxels`: about how many voxels the grid may have (its spacing at least 0.25 mm).
   MeshSideTest(const TriangleMesh& mesh, double tolerance, std::size_t voxels = 4000000);
   ~MeshSideTest();
-  const MeshProperties& properties() const { return Properties; }
   WrongSide wrongSide(const std::vector<Eigen::Vector3d>& points, bool mustBeInside) const;
   /// Points the calls so far had to query (for the tests and the benchmarks).
   std::size_t queries() const { return Queries.load(); }

@@ -174,12 +174,8 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
   // Meshes against each other: the unit's tissues are a partition (none inside another); bones,
   // fat and unit apart; everything inside the body.
   std::vector<std::unique_ptr<MeshSideTest>> side(meshes.size());
-  std::vector<MeshProperties> bounds(meshes.size());
   std::vector<std::vector<std::array<double, 3>>> keys(meshes.size());
-  for (std::size_t i = 0; i < meshes.size(); ++i)
-  {
-    bounds[i] = figures[i].properties;
-  }
+  auto bounds = [&](std::size_t i) -> const MeshProperties& { return figures[i].properties; };
   // The side test needs a closed mesh of one orientation: an inward one is turned (the figures
   // above report it); one with boundary edges or edges whose triangles disagree is not tested
   // against (its pairs are listed as such). A mesh pinched to an edge (four triangles there, a
@@ -206,8 +202,8 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
   nlohmann::json untested = nlohmann::json::array();
   auto boxesMeet = [&](std::size_t a, std::size_t b)
   {
-    return (bounds[a].boundsMin.array() <= bounds[b].boundsMax.array() + job.tolerance).all() &&
-      (bounds[b].boundsMin.array() <= bounds[a].boundsMax.array() + job.tolerance).all();
+    return (bounds(a).boundsMin.array() <= bounds(b).boundsMax.array() + job.tolerance).all() &&
+      (bounds(b).boundsMin.array() <= bounds(a).boundsMax.array() + job.tolerance).all();
   };
   nlohmann::json overlaps = nlohmann::json::array();
   std::size_t pairsChecked = 0;
@@ -245,7 +241,7 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
         keys[b] = sortedVertexKeys(*meshes[b].mesh);
       }
       const WrongSide w = apart
-        ? sideOf(b).wrongSide(pointsToQuery(meshes[a].mesh->points, bounds[b], job.tolerance, keys[b]), false)
+        ? sideOf(b).wrongSide(pointsToQuery(meshes[a].mesh->points, bounds(b), job.tolerance, keys[b]), false)
         : sideOf(b).wrongSide(meshes[a].mesh->points, true);
       ++pairsChecked;
       if (w.vertices > 0)

@@ -290,17 +290,23 @@ void writeVoxelModelFolder(const VoxelizeJob& job, const WomanModel& model, cons
     const std::pair<const char*, int> planes[] = { { "axial", int(std::lround(ci.z())) },
       { "coronal", int(std::lround(ci.y())) }, { "sagittal", int(std::lround(ci.x())) } };
     // The meshes the voxels were made from, cut on each slice's plane (through voxel centres).
-    const std::vector<VoxelTissue> meshes = modelTissues(model, defaultTissueProperties());
+    std::vector<const TriangleMesh*> meshes{ &model.body };
+    for (const auto& parts : { &model.ufu, &model.skeleton })
+    {
+      for (const auto& m : *parts)
+      {
+        meshes.push_back(&m.mesh);
+      }
+    }
+    const TriangleMesh fat = fatLayerSurface(model);
+    meshes.push_back(&fat);
     for (const auto& [plane, index] : planes)
     {
       const int w = plane[0] == 'a' ? 2 : plane[0] == 'c' ? 1 : 0;
       std::vector<LineSegment> outlines;
-      for (const auto& t : meshes)
+      for (const TriangleMesh* m : meshes)
       {
-        for (const auto& m : t.meshes)
-        {
-          cutMeshWithPlane(m, Eigen::Vector3d::Unit(w), g.origin[w] + index * g.spacing[w], outlines);
-        }
+        cutMeshWithPlane(*m, Eigen::Vector3d::Unit(w), g.origin[w] + index * g.spacing[w], outlines);
       }
       // Pixels of a millimetre at most: a coarse grid is drawn large enough to read.
       writeLabelSlicePng(vm.labels, present, plane, index, dir / (std::string(plane) + ".png"),
