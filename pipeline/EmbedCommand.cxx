@@ -341,6 +341,19 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     }
     deformation["body"] = foldJson(hf.body);
     deformation["abdominal_wall"] = foldJson(hf.abdominalWall);
+    if (hl.refitted)
+    {
+      deformation["relaxation"] = { { "points_slid", hl.pointsRelaxed },
+        { "largest_slide_mm", hl.largestSlide },
+        { "first_fit_iterations", hl.firstRounds },
+        { "first_fit_converged", hl.firstConverged },
+        { "second_fit_largest_move_mm", hl.refitLargestMove } };
+    }
+    deformation["untangling"] = { { "crossing_pairs_found", hl.crossingPairsFound },
+      { "crossing_pairs_left", hl.crossingPairsLeft },
+      { "rounds", hl.untangleRounds },
+      { "last_radius_mm", hl.untangleRadiusUsed },
+      { "points_moved", hl.pointsUntangled } };
     deformation["self_intersecting_triangle_pairs"] = hf.selfIntersections;
     deformation["seconds"] = hl.seconds;
   }

@@ -1,5 +1,6 @@
 #include "UterusHosting.h"
 
+#include "CollisionModel.h"
 #include "MeshGeometry.h"
 #include "PointCloudIndex.h"
 #include "TriangleMeshDistance.h"
@@ -220,6 +221,15 @@ void UterusHostingOptions::validate() const
   if (!(wallSpread >= 0) || !std::isfinite(wallSpread))
   {
     throw std::invalid_argument("the wall's spread must be 0 or more mm");
+  }
+  if (relaxRounds < 0 || !(relaxFrom >= 0) || !std::isfinite(relaxFrom))
+  {
+    throw std::invalid_argument("the relaxation's rounds and start must be 0 or more");
+  }
+  positive(refitStayLength, "the second fit's screening length");
+  if (!(untangleRadius >= 0) || !std::isfinite(untangleRadius) || untangleRounds < 0)
+  {
+    throw std::invalid_argument("the untangling radius and rounds must be 0 or more");
   }
 }
 
@@ -671,6 +681,201 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
         }
       });
     current = std::move(next);
+  }
+
+  // 3c. Tangential relaxation, then the fit again: the targets and the smoother decide the shape,
+  // not where along it the rest body's vertices lie, and stretched by the belly the rest mesh's
+  // slivers become needles whose normals are noise (a fat layer's offset folds there; dihedral
+  // angles of 167 degrees at 32 weeks). Each moved vertex steps halfway to its neighbours'
+  // centroid within its tangent plane, then back onto the deformed surface (its closest point,
+  // unless that lies farther than the step, another sheet, or is a corner). The relaxed skin, its
+  // triangles even, is then fitted again from where it lies (steps 1 to 3b with it as the rest
+  // body): the sliding moved the vertices off their rays, and the second fit starts close to its
+  // targets, so it follows them more closely than the first could from the rest body
+  // (docs/embedding.md has the figures).
+  // Where a vertex slides: every free vertex the fit moved more than relaxFrom, fully from 10 mm
+  // more on (a vertex that hardly moved keeps its place on the rest body).
+  std::vector<double> share(n, 0.0);
+  std::size_t relaxing = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    if (freeIndex[k] >= 0)
+    {
+      share[k] =
+        std::clamp(((current[k] - body.points[k]).norm() - o.relaxFrom) / 10.0, 0.0, 1.0);
+      relaxing += share[k] > 0;
+    }
+  }
+  if (o.relaxRounds > 0 && relaxing > 0)
+  {
+    reportProgress(progress, 0.5, "relaxing the skin's triangles");
+    TriangleMesh shape = body;
+    shape.points = current;
+    const TriangleMeshDistance surface(shape);
+    const std::vector<Vec> start = current;
+    for (int round = 0; round < o.relaxRounds; ++round)
+    {
+      shape.points = current;
+      const std::vector<Vec> normals = areaWeightedVertexNormals(shape);
+      std::vector<Vec> next = current;
+      vtkSMPTools::For(0,
+        vtkIdType(n),
+        [&](vtkIdType b, vtkIdType e)
+        {
+          for (vtkIdType i = b; i < e; ++i)
+          {
+            const std::size_t k = std::size_t(i);
+            if (share[k] <= 0 || neighbours[k].empty())
+            {
+              continue;
+            }
+            Vec c = Vec::Zero();
+            for (int j : neighbours[k])
+            {
+              c += current[std::size_t(j)];
+            }
+            c /= double(neighbours[k].size());
+            Vec t = c - current[k];
+            t -= t.dot(normals[k]) * normals[k];
+            const Vec p = current[k] + 0.5 * share[k] * t;
+            // The closest point, unless it is a corner of the surface (points near a crease
+            // would all land on it: two vertices at one place) or lies farther than the step.
+            const auto onSkin = surface.closest(p);
+            bool corner = false;
+            for (const int v : shape.triangles[std::size_t(onSkin.triangle)])
+            {
+              corner = corner || (onSkin.point - start[std::size_t(v)]).squaredNorm() < 1e-12;
+            }
+            next[k] =
+              !corner && onSkin.distance <= 0.5 * share[k] * t.norm() ? onSkin.point : p;
+          }
+        });
+      current = std::move(next);
+    }
+    std::size_t slid = 0;
+    double largestSlide = 0;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const double slide = (current[k] - start[k]).norm();
+      largestSlide = std::max(largestSlide, slide);
+      slid += slide > 0.1;
+    }
+    // The fit again, from the relaxed skin, screened over
+    // refitStayLength: it corrects the first where that fell short of its targets, and a second
+    // fit screened as the first drags the skin without targets (beyond the field of view) as far
+    // again.
+    TriangleMesh relaxed = body;
+    relaxed.points = std::move(current);
+    UterusHostingOptions again = o;
+    again.relaxRounds = 0;
+    again.untangleRounds = 0; // below, against the rest body (the relaxed one may cross itself)
+    again.stayLength = o.refitStayLength;
+    UterusHostingReport second;
+    current = hostUterus(relaxed,
+      roles,
+      uterus,
+      bulk,
+      wall,
+      again,
+      &second,
+      [&](double f, const std::string& step) { reportProgress(progress, 0.5 + 0.5 * f, step); });
+    second.firstRounds = report.rounds;
+    second.firstConverged = report.converged;
+    second.rounds += report.rounds;
+    second.wallTargets += report.wallTargets;
+    second.pointsRelaxed = slid;
+    second.largestSlide = largestSlide;
+    second.refitLargestMove = second.maxDisplacement;
+    second.freePoints = report.freePoints;
+    second.fixedPoints = report.fixedPoints;
+    report = second;
+    report.refitted = true;
+    report.maxDisplacement = 0;
+    report.pointsMoved = 0;
+    report.farPointsMoved = 0;
+    report.fitMax = 0; // (below, of the final skin)
+  }
+
+  // 3d. Skin that still crosses itself: around the crossing triangles (rest positions), each free
+  // vertex's displacement is blended with the mean displacement in space around it (Wendland
+  // weights over the radius, fixed points counting with none), fully at the crossing and not at
+  // all at the radius. A displacement that varies slowly in space maps the rest body, which does
+  // not cross itself, to a body that does not either; the radius grows until none is left.
+  if (o.untangleRadius > 0 && o.untangleRounds > 0)
+  {
+    reportProgress(progress, 0.95, "untangling");
+    const PointCloudIndex restIndex(body.points);
+    TriangleMesh deformed = body;
+    std::vector<std::uint8_t> untangled(n, 0);
+    for (int round = 0;; ++round)
+    {
+      deformed.points = current;
+      const auto pairs = selfIntersectingTriangles(deformed);
+      if (round == 0)
+      {
+        report.crossingPairsFound = pairs.size();
+      }
+      report.crossingPairsLeft = pairs.size();
+      if (pairs.empty() || round == o.untangleRounds)
+      {
+        break;
+      }
+      const double radius = o.untangleRadius * std::pow(1.5, round);
+      std::vector<Vec> seeds;
+      for (const auto& [a, b] : pairs)
+      {
+        for (const int t : { a, b })
+        {
+          for (const int v : body.triangles[std::size_t(t)])
+          {
+            seeds.push_back(body.points[std::size_t(v)]);
+          }
+        }
+      }
+      const PointCloudIndex seedIndex(seeds);
+      std::vector<Vec> D(n);
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        D[k] = current[k] - body.points[k];
+      }
+      std::vector<Vec> next = current;
+      vtkSMPTools::For(0,
+        vtkIdType(n),
+        [&](vtkIdType b, vtkIdType e)
+        {
+          std::vector<std::pair<std::size_t, double>> found;
+          for (vtkIdType i = b; i < e; ++i)
+          {
+            const std::size_t k = std::size_t(i);
+            if (freeIndex[k] < 0)
+            {
+              continue;
+            }
+            const double s = seedIndex.nearestDistance(body.points[k]) / radius;
+            if (s >= 1)
+            {
+              continue;
+            }
+            const double alpha = std::pow(1 - s, 4) * (4 * s + 1);
+            restIndex.withinRadius(body.points[k], radius, found);
+            Vec sum = Vec::Zero();
+            double weights = 0;
+            for (const auto& [j, d2] : found)
+            {
+              const double q = std::sqrt(d2) / radius;
+              const double w = std::pow(1 - q, 4) * (4 * q + 1);
+              sum += w * D[j];
+              weights += w;
+            }
+            next[k] = body.points[k] + (1 - alpha) * D[k] + alpha * sum / weights;
+            untangled[k] = 1;
+          }
+        });
+      current = std::move(next);
+      report.untangleRounds = round + 1;
+      report.untangleRadiusUsed = radius;
+    }
+    report.pointsUntangled = std::size_t(std::count(untangled.begin(), untangled.end(), 1));
   }
 
   // 4. How closely the skin follows the bulk's over the trunk, away from the field of view's border (where the

@@ -28,7 +28,10 @@
 // L the mesh's graph Laplacian (inverse edge lengths), screened so that the displacement fades
 // over stayLength: one sparse Cholesky solve a round, and a round adds the wall targets the last
 // one left short. Untargeted skin then moves with the skin within sheetRadius in space, so that
-// two sheets close together (a breast over the belly) do not pass through each other.
+// two sheets close together (a breast over the belly) do not pass through each other. The moved
+// skin is then relaxed along itself (its stretched slivers evened out) and fitted again from
+// there; where it still crosses itself, its displacement is smoothed in space around the crossing
+// until it does not.
 //
 // The FFD lattice of the physics stage was the first choice (a direct fit with its FEM as the
 // smoother): its trilinear cells fold the skin wherever a crease (groin, the breasts' fold) shares
@@ -114,6 +117,20 @@ struct UterusHostingOptions
   /// own (at the target's distance), so that the skin between the vertices clears it (0: its ray
   /// alone).
   double wallSpread = 12;
+  /// Rounds of tangential relaxation of the moved skin, then a second fit from it (0: off): a
+  /// stretched marching-cubes sliver becomes a needle whose normal is noise (a fat layer's offset
+  /// folds there); each moved vertex steps halfway to its neighbours' centroid within the tangent
+  /// plane and back onto the deformed surface, so the shape stays and the triangles even out. A
+  /// vertex moved less than relaxFrom mm does not slide; the step grows to full over the next
+  /// 10 mm. The second fit, from the relaxed skin, is screened over refitStayLength mm.
+  int relaxRounds = 10;
+  double relaxFrom = 1;
+  double refitStayLength = 40;
+  /// mm: where the deformed skin still crosses itself (two sheets pushed apart unequally, a
+  /// crease folded), its displacement is blended with its mean in space over this radius around
+  /// the crossing triangles, the radius growing by half each round (0: off).
+  double untangleRadius = 20;
+  int untangleRounds = 6; ///< at most this many such rounds
 
   void validate() const;
 };
@@ -136,6 +153,21 @@ struct UterusHostingReport
   std::size_t fitPoints = 0;
   /// The body's fully targeted vertices to the bulk's skin (mm, p95).
   double bodyToBulkP95 = 0;
+  /// Pairs of crossing triangles of the deformed skin before it was untangled, and after.
+  std::size_t crossingPairsFound = 0, crossingPairsLeft = 0;
+  int untangleRounds = 0;         ///< rounds of untangling that ran
+  /// The relaxation and the second fit (step 3c): the fields above are then the second fit's, from
+  /// the relaxed skin (rounds and wallTargets: of both fits); the first fit's rounds and
+  /// convergence, the points slid along the skin and the farthest slide, the second fit's
+  /// largest move.
+  bool refitted = false;
+  int firstRounds = 0;
+  bool firstConverged = false;
+  std::size_t pointsRelaxed = 0;
+  double largestSlide = 0;     ///< mm
+  double refitLargestMove = 0; ///< mm
+  double untangleRadiusUsed = 0;  ///< mm, of the last round
+  std::size_t pointsUntangled = 0; ///< body points the untangling moved
   double seconds = 0;
 };
 

@@ -6,6 +6,7 @@
 #include "TriangleMeshDistance.h"
 #include "UterusHosting.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -263,6 +264,154 @@ TEST(UterusHosting, RejectsBadOptions)
   o.fixedBeyond = -1;
   EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
   o = {};
+  o.relaxRounds = -1;
+  EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
+  o = {};
+  o.untangleRadius = std::nan("");
+  EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
+  o = {};
   EXPECT_THROW(hostUterus(body, std::vector<std::uint8_t>(3, 0), uterus, nullptr, 10, o),
     std::invalid_argument);
+}
+
+namespace
+{
+// A trunk (ball r 100) with a breast (ball r 40 at 85 mm in front, 75 mm up) over it: a crease,
+// the inframammary fold, whose two sides lie close in space and far along the surface. The uterus
+// (r 60, 80 mm in front, just under the breast) pushes the trunk's front out under the breast.
+TriangleMesh trunkWithBreast()
+{
+  ImplicitMeshOptions o;
+  o.spacing = 3.0;
+  return meshImplicitFunction(
+    [](const Vec& p) { return std::min(p.norm() - 100, (p - Vec(0, -85, 75)).norm() - 40); },
+    Box3{ Vec(-110, -140, -110), Vec(110, 110, 130) },
+    o);
+}
+
+/// The shallowest uterus point under the skin (mm; negative: outside).
+double shallowest(const TriangleMesh& body, const std::vector<Vec>& moved, const TriangleMesh& uterus)
+{
+  TriangleMesh deformed = body;
+  deformed.points = moved;
+  const TriangleMeshDistance skin(deformed);
+  double s = 1e300;
+  for (const auto& p : uterus.points)
+  {
+    s = std::min(s, -skin.signedDistance(p));
+  }
+  return s;
+}
+
+/// Triangles of the moved skin (all corners moved 5 mm or more) that are needles: a height under a
+/// tenth of the longest edge, that edge longer than 6 mm (twice the rest mesh's spacing).
+std::size_t needles(const TriangleMesh& body, const std::vector<Vec>& moved, std::size_t* of)
+{
+  std::size_t count = 0, all = 0;
+  for (const auto& t : body.triangles)
+  {
+    bool far = true;
+    for (int v : t)
+    {
+      far = far && (moved[std::size_t(v)] - body.points[std::size_t(v)]).norm() >= 5;
+    }
+    if (!far)
+    {
+      continue;
+    }
+    ++all;
+    const Vec& a = moved[std::size_t(t[0])];
+    const Vec& b = moved[std::size_t(t[1])];
+    const Vec& c = moved[std::size_t(t[2])];
+    const double l = std::max({ (a - b).norm(), (b - c).norm(), (c - a).norm() });
+    count += (b - a).cross(c - a).norm() / l < 0.1 * l && l > 6;
+  }
+  *of = all;
+  return count;
+}
+} // namespace
+
+// Without the sheets' rule (3b) and the relaxation, the trunk's front pushed out under the
+// breast passes through the breast's underside (CGAL finds the crossings); the untangling smooths
+// the displacement in space around them until none is left, keeps the wall, and moves only the
+// skin near the fold.
+TEST(UterusHosting, SkinThatCrossesItselfIsUntangled)
+{
+  const TriangleMesh body = trunkWithBreast();
+  const TriangleMesh uterus = ball(Vec(0, -80, -10), 60, 2.0);
+  const double wall = 10;
+  UterusHostingOptions o;
+  o.fixedBeyond = 150;
+  o.spineDepth = 30;
+  o.sheetRadius = 0;
+  o.relaxRounds = 0;
+  o.untangleRounds = 0;
+  const auto tangled = hostUterus(body, {}, uterus, nullptr, wall, o);
+  TriangleMesh deformed = body;
+  deformed.points = tangled;
+  const SelfIntersectionReport before = selfIntersections(deformed);
+  ASSERT_TRUE(before.checked);
+  ASSERT_GT(before.pairs, before.touching) << "the set-up must cross itself without untangling";
+
+  o.untangleRounds = 6;
+  UterusHostingReport report;
+  const auto moved = hostUterus(body, {}, uterus, nullptr, wall, o, &report);
+  deformed.points = moved;
+  const SelfIntersectionReport after = selfIntersections(deformed);
+  EXPECT_TRUE(after.checked);
+  EXPECT_EQ(after.pairs, 0u);
+  EXPECT_GT(report.crossingPairsFound, 0u);
+  EXPECT_EQ(report.crossingPairsLeft, 0u);
+  EXPECT_GE(report.untangleRounds, 1);
+  EXPECT_GT(shallowest(body, moved, uterus), wall - 2.5);
+  // Only the skin around the fold moved for it: within the last round's radius of a crossing.
+  EXPECT_GT(report.pointsUntangled, 0u);
+  EXPECT_LT(report.pointsUntangled, body.points.size() / 10);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < moved.size(); ++i)
+  {
+    changed += (moved[i] - tangled[i]).norm() > 1e-9;
+  }
+  EXPECT_GT(changed, 0u);
+  EXPECT_LE(changed, report.pointsUntangled);
+}
+
+// The trunk's front stretched over the uterus keeps the rest mesh's triangles, and a
+// marching-cubes mesh's slivers become needles (about a hundred here without the relaxation):
+// relaxed along the skin and fitted again, the moved skin has almost none, still holds the wall
+// and does not cross itself, and nothing far from the uterus moves.
+TEST(UterusHosting, TheStretchedSkinIsRelaxedAndFittedAgain)
+{
+  const TriangleMesh body = trunkWithBreast();
+  const TriangleMesh uterus = ball(Vec(0, -80, -10), 60, 2.0);
+  const double wall = 10;
+  UterusHostingOptions o;
+  o.fixedBeyond = 150;
+  o.spineDepth = 30;
+  o.relaxRounds = 0;
+  std::size_t movedTriangles = 0;
+  const auto unrelaxed = hostUterus(body, {}, uterus, nullptr, wall, o);
+  const std::size_t needlesBefore = needles(body, unrelaxed, &movedTriangles);
+  ASSERT_GT(needlesBefore, 50u) << "the set-up must stretch slivers into needles";
+
+  o.relaxRounds = UterusHostingOptions{}.relaxRounds;
+  UterusHostingReport report;
+  const auto moved = hostUterus(body, {}, uterus, nullptr, wall, o, &report);
+  EXPECT_TRUE(report.refitted);
+  EXPECT_GT(report.pointsRelaxed, 1000u);
+  EXPECT_LT(needles(body, moved, &movedTriangles), movedTriangles / 1000 + 1);
+  EXPECT_GT(shallowest(body, moved, uterus), wall - 2.5);
+  TriangleMesh deformed = body;
+  deformed.points = moved;
+  EXPECT_EQ(selfIntersections(deformed).pairs, 0u);
+  EXPECT_LT(foldFigures(body, moved).sharpestAfter, 150.0);
+  const TriangleMeshDistance u(uterus);
+  for (std::size_t i = 0; i < body.points.size(); ++i)
+  {
+    if (u.closest(body.points[i]).distance > o.fixedBeyond)
+    {
+      ASSERT_EQ(moved[i], body.points[i]) << "point " << i;
+    }
+  }
+  EXPECT_EQ(report.farPointsMoved, 0u);
 }
