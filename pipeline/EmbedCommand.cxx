@@ -347,6 +347,7 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
         { "largest_slide_mm", hl.largestSlide },
         { "first_fit_iterations", hl.firstRounds },
         { "first_fit_converged", hl.firstConverged },
+        { "second_fit_wall_targets", hl.secondWallTargets },
         { "second_fit_largest_move_mm", hl.refitLargestMove } };
     }
     deformation["untangling"] = { { "crossing_pairs_found", hl.crossingPairsFound },

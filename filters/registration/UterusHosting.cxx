@@ -227,9 +227,12 @@ void UterusHostingOptions::validate() const
     throw std::invalid_argument("the relaxation's rounds and start must be 0 or more");
   }
   positive(refitStayLength, "the second fit's screening length");
-  if (!(untangleRadius >= 0) || !std::isfinite(untangleRadius) || untangleRounds < 0)
+  if (!(untangleRadius >= 0) || !std::isfinite(untangleRadius) || untangleRounds < 0 ||
+      untangleRounds > 12)
   {
-    throw std::invalid_argument("the untangling radius and rounds must be 0 or more");
+    throw std::invalid_argument(
+      "the untangling radius must be 0 or more mm and its rounds from 0 to 12 (the radius grows "
+      "by half each round)");
   }
 }
 
@@ -708,7 +711,7 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   }
   if (o.relaxRounds > 0 && relaxing > 0)
   {
-    reportProgress(progress, 0.5, "relaxing the skin's triangles");
+    reportProgress(progress, 0.8, "relaxing the skin's triangles");
     TriangleMesh shape = body;
     shape.points = current;
     const TriangleMeshDistance surface(shape);
@@ -778,11 +781,11 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
       wall,
       again,
       &second,
-      [&](double f, const std::string& step) { reportProgress(progress, 0.5 + 0.5 * f, step); });
+      [&](double f, const std::string& step) { reportProgress(progress, 0.82 + 0.12 * f, step); });
     second.firstRounds = report.rounds;
     second.firstConverged = report.converged;
-    second.rounds += report.rounds;
-    second.wallTargets += report.wallTargets;
+    second.secondWallTargets = second.wallTargets;
+    second.wallTargets = report.wallTargets;
     second.pointsRelaxed = slid;
     second.largestSlide = largestSlide;
     second.refitLargestMove = second.maxDisplacement;
@@ -798,7 +801,8 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
 
   // 3d. Skin that still crosses itself: around the crossing triangles (rest positions), each free
   // vertex's displacement is blended with the mean displacement in space around it (Wendland
-  // weights over the radius, fixed points counting with none), fully at the crossing and not at
+  // weights over the radius; every point counts, a fixed one with its displacement of zero, so the
+  // blend holds to the skin that may not move), fully at the crossing and not at
   // all at the radius. A displacement that varies slowly in space maps the rest body, which does
   // not cross itself, to a body that does not either; the radius grows until none is left.
   if (o.untangleRadius > 0 && o.untangleRounds > 0)
@@ -867,7 +871,10 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
               sum += w * D[j];
               weights += w;
             }
-            next[k] = body.points[k] + (1 - alpha) * D[k] + alpha * sum / weights;
+            if (weights > 0)
+            {
+              next[k] = body.points[k] + (1 - alpha) * D[k] + alpha * sum / weights;
+            }
             untangled[k] = 1;
           }
         });

@@ -130,7 +130,7 @@ struct UterusHostingOptions
   /// crease folded), its displacement is blended with its mean in space over this radius around
   /// the crossing triangles, the radius growing by half each round (0: off).
   double untangleRadius = 20;
-  int untangleRounds = 6; ///< at most this many such rounds
+  int untangleRounds = 6; ///< at most this many such rounds (0 to 12)
 
   void validate() const;
 };
@@ -157,17 +157,18 @@ struct UterusHostingReport
   std::size_t crossingPairsFound = 0, crossingPairsLeft = 0;
   int untangleRounds = 0;         ///< rounds of untangling that ran
   /// The relaxation and the second fit (step 3c): the fields above are then the second fit's, from
-  /// the relaxed skin (rounds and wallTargets: of both fits); the first fit's rounds and
-  /// convergence, the points slid along the skin and the farthest slide, the second fit's
-  /// largest move.
+  /// the relaxed skin, but wallTargets (the first fit's, from the rest body); the first fit's
+  /// rounds and convergence, the second fit's wall targets, the points slid along the skin and
+  /// the farthest slide, the second fit's largest move.
   bool refitted = false;
   int firstRounds = 0;
   bool firstConverged = false;
+  std::size_t secondWallTargets = 0;
   std::size_t pointsRelaxed = 0;
   double largestSlide = 0;     ///< mm
   double refitLargestMove = 0; ///< mm
   double untangleRadiusUsed = 0;  ///< mm, of the last round
-  std::size_t pointsUntangled = 0; ///< body points the untangling moved
+  std::size_t pointsUntangled = 0; ///< body points whose displacement the untangling blended
   double seconds = 0;
 };
 

@@ -39,6 +39,31 @@ TriangleMesh cutBall(const Vec& c, double r, const Box3& view)
   return meshImplicitFunction(f, Box3{ c - Vec::Constant(r + 6), c + Vec::Constant(r + 6) }, o);
 }
 
+/// The body points farther than fixedBeyond from the uterus, each checked unmoved (a failure
+/// names the point); how many there were.
+std::size_t farPointsUnmoved(const TriangleMesh& body,
+  const std::vector<Vec>& moved,
+  const TriangleMesh& uterus,
+  double fixedBeyond)
+{
+  const TriangleMeshDistance u(uterus);
+  std::size_t far = 0, farMoved = 0;
+  for (std::size_t i = 0; i < body.points.size(); ++i)
+  {
+    if (u.closest(body.points[i]).distance > fixedBeyond)
+    {
+      ++far;
+      if (moved[i] != body.points[i] && farMoved++ == 0)
+      {
+        ADD_FAILURE() << "point " << i << " moved, " << u.closest(body.points[i]).distance
+                      << " mm from the uterus";
+      }
+    }
+  }
+  EXPECT_EQ(farMoved, 0u);
+  return far;
+}
+
 double largestMove(const TriangleMesh& before, const std::vector<Vec>& after)
 {
   double m = 0;
@@ -58,7 +83,7 @@ TEST(UterusHosting, EnclosesTheUterusWithTheWallAndLeavesTheFarSideAlone)
   const TriangleMesh body = ball(Vec::Zero(), 100);
   const TriangleMesh uterus = ball(Vec(0, -80, 0), 60, 2.0);
   UterusHostingOptions o;
-  o.fixedBeyond = 150; // the far side of the body (more than 150 mm from the uterus) stays
+  o.fixedBeyond = 100; // the far side of the body (more than 100 mm from the uterus) stays
   o.spineDepth = 30;
   UterusHostingReport report;
   const double wall = 10;
@@ -78,15 +103,9 @@ TEST(UterusHosting, EnclosesTheUterusWithTheWallAndLeavesTheFarSideAlone)
   }
   // The targets are soft (dataWeight against the bending): within 2.5 mm of the wall.
   EXPECT_GT(shallowest, wall - 2.5);
-  // Nothing farther than fixedBeyond from the uterus moved.
-  const TriangleMeshDistance u(uterus);
-  for (std::size_t i = 0; i < body.points.size(); ++i)
-  {
-    if (u.closest(body.points[i]).distance > o.fixedBeyond)
-    {
-      ASSERT_EQ(moved[i], body.points[i]) << "point " << i;
-    }
-  }
+  // Nothing farther than fixedBeyond from the uterus moved (the back of the ball lies up to 120 mm
+  // from it).
+  EXPECT_GT(farPointsUnmoved(body, moved, uterus, o.fixedBeyond), 100u);
   EXPECT_EQ(report.farPointsMoved, 0u);
   // Still a body: no triangle crosses another (CGAL), the bend at the rim of the pushed skin stays
   // a bend.
@@ -270,6 +289,15 @@ TEST(UterusHosting, RejectsBadOptions)
   o.untangleRadius = std::nan("");
   EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
   o = {};
+  o.untangleRounds = 13;
+  EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
+  o = {};
+  o.relaxFrom = -1;
+  EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
+  o = {};
+  o.refitStayLength = 0;
+  EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
+  o = {};
   EXPECT_THROW(hostUterus(body, std::vector<std::uint8_t>(3, 0), uterus, nullptr, 10, o),
     std::invalid_argument);
 }
@@ -341,7 +369,7 @@ TEST(UterusHosting, SkinThatCrossesItselfIsUntangled)
   const TriangleMesh uterus = ball(Vec(0, -80, -10), 60, 2.0);
   const double wall = 10;
   UterusHostingOptions o;
-  o.fixedBeyond = 150;
+  o.fixedBeyond = 100;
   o.spineDepth = 30;
   o.sheetRadius = 0;
   o.relaxRounds = 0;
@@ -386,9 +414,10 @@ TEST(UterusHosting, TheStretchedSkinIsRelaxedAndFittedAgain)
   const TriangleMesh uterus = ball(Vec(0, -80, -10), 60, 2.0);
   const double wall = 10;
   UterusHostingOptions o;
-  o.fixedBeyond = 150;
+  o.fixedBeyond = 100;
   o.spineDepth = 30;
   o.relaxRounds = 0;
+  o.untangleRounds = 0; // what the relaxation and the second fit do alone
   std::size_t movedTriangles = 0;
   const auto unrelaxed = hostUterus(body, {}, uterus, nullptr, wall, o);
   const std::size_t needlesBefore = needles(body, unrelaxed, &movedTriangles);
@@ -399,19 +428,15 @@ TEST(UterusHosting, TheStretchedSkinIsRelaxedAndFittedAgain)
   const auto moved = hostUterus(body, {}, uterus, nullptr, wall, o, &report);
   EXPECT_TRUE(report.refitted);
   EXPECT_GT(report.pointsRelaxed, 1000u);
-  EXPECT_LT(needles(body, moved, &movedTriangles), movedTriangles / 1000 + 1);
+  const std::size_t needlesAfter = needles(body, moved, &movedTriangles);
+  EXPECT_LT(needlesAfter, movedTriangles / 1000 + 1);
   EXPECT_GT(shallowest(body, moved, uterus), wall - 2.5);
   TriangleMesh deformed = body;
   deformed.points = moved;
-  EXPECT_EQ(selfIntersections(deformed).pairs, 0u);
+  const SelfIntersectionReport crossings = selfIntersections(deformed);
+  EXPECT_TRUE(crossings.checked);
+  EXPECT_EQ(crossings.pairs, 0u);
   EXPECT_LT(foldFigures(body, moved).sharpestAfter, 150.0);
-  const TriangleMeshDistance u(uterus);
-  for (std::size_t i = 0; i < body.points.size(); ++i)
-  {
-    if (u.closest(body.points[i]).distance > o.fixedBeyond)
-    {
-      ASSERT_EQ(moved[i], body.points[i]) << "point " << i;
-    }
-  }
+  EXPECT_GT(farPointsUnmoved(body, moved, uterus, o.fixedBeyond), 100u);
   EXPECT_EQ(report.farPointsMoved, 0u);
 }
