@@ -763,10 +763,9 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
       largestSlide = std::max(largestSlide, slide);
       slid += slide > 0.1;
     }
-    // The fit again, from the relaxed skin, screened over
-    // refitStayLength: it corrects the first where that fell short of its targets, and a second
-    // fit screened as the first drags the skin without targets (beyond the field of view) as far
-    // again.
+    // The fit again, from the relaxed skin, screened over refitStayLength: it corrects the first
+    // where that fell short of its targets, and a second fit screened as the first drags the skin
+    // without targets (beyond the field of view) as far again.
     TriangleMesh relaxed = body;
     relaxed.points = std::move(current);
     UterusHostingOptions again = o;

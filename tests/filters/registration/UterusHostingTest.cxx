@@ -317,6 +317,18 @@ TriangleMesh trunkWithBreast()
     o);
 }
 
+/// The uterus under the breast of trunkWithBreast, and the options both fold tests start from.
+TriangleMesh uterusUnderTheBreast() { return ball(Vec(0, -80, -10), 60, 2.0); }
+UterusHostingOptions foldOptions()
+{
+  UterusHostingOptions o;
+  o.fixedBeyond = 100;
+  o.spineDepth = 30;
+  o.relaxRounds = 0;
+  o.untangleRounds = 0;
+  return o;
+}
+
 /// The shallowest uterus point under the skin (mm; negative: outside).
 double shallowest(const TriangleMesh& body, const std::vector<Vec>& moved, const TriangleMesh& uterus)
 {
@@ -366,14 +378,10 @@ std::size_t needles(const TriangleMesh& body, const std::vector<Vec>& moved, std
 TEST(UterusHosting, SkinThatCrossesItselfIsUntangled)
 {
   const TriangleMesh body = trunkWithBreast();
-  const TriangleMesh uterus = ball(Vec(0, -80, -10), 60, 2.0);
+  const TriangleMesh uterus = uterusUnderTheBreast();
   const double wall = 10;
-  UterusHostingOptions o;
-  o.fixedBeyond = 100;
-  o.spineDepth = 30;
+  UterusHostingOptions o = foldOptions();
   o.sheetRadius = 0;
-  o.relaxRounds = 0;
-  o.untangleRounds = 0;
   const auto tangled = hostUterus(body, {}, uterus, nullptr, wall, o);
   TriangleMesh deformed = body;
   deformed.points = tangled;
@@ -411,13 +419,9 @@ TEST(UterusHosting, SkinThatCrossesItselfIsUntangled)
 TEST(UterusHosting, TheStretchedSkinIsRelaxedAndFittedAgain)
 {
   const TriangleMesh body = trunkWithBreast();
-  const TriangleMesh uterus = ball(Vec(0, -80, -10), 60, 2.0);
+  const TriangleMesh uterus = uterusUnderTheBreast();
   const double wall = 10;
-  UterusHostingOptions o;
-  o.fixedBeyond = 100;
-  o.spineDepth = 30;
-  o.relaxRounds = 0;
-  o.untangleRounds = 0; // what the relaxation and the second fit do alone
+  UterusHostingOptions o = foldOptions(); // no untangling: what the relaxation and refit do alone
   std::size_t movedTriangles = 0;
   const auto unrelaxed = hostUterus(body, {}, uterus, nullptr, wall, o);
   const std::size_t needlesBefore = needles(body, unrelaxed, &movedTriangles);
