@@ -4,11 +4,17 @@
 #include "LabelTableIO.h"
 #include "LandmarkIO.h"
 #include "MeshIO.h"
+#include "TestSupport.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace gravida;
 namespace fs = std::filesystem;
@@ -120,7 +126,29 @@ TEST(BadInput, MissingFileAndFolder)
     EXPECT_EQ(std::string(e.what()), "/no/such/l.mrk.json: no such file or folder");
   }
   // An empty folder is not a DICOM series.
-  const fs::path dir = fs::temp_directory_path() / ("gravida-empty-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = gravida::testing::scratchFolder("gravida-empty");
   EXPECT_THROW(readIntensityImage(dir), IOError);
+}
+
+// The tests' scratch folders go when their process ends: a full test run wrote some 4 GB of models
+// into the temporary folder and left them there, and the CI machine's disk filled up. The folder a
+// process made goes with it; the folder its parent made stays.
+TEST(TestScratch, FoldersAreRemovedWhenTheirProcessEnds)
+{
+  const fs::path parents = gravida::testing::scratchPath("scratch-check", "parent.txt");
+  std::ofstream(parents) << "kept";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0)
+  {
+    const fs::path mine = gravida::testing::scratchPath("scratch-check", "child.txt");
+    std::ofstream(mine) << "removed";
+    std::exit(fs::exists(mine) ? 0 : 3);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / ("gravida-scratch-check-" + std::to_string(child))));
+  EXPECT_TRUE(fs::exists(parents));
 }

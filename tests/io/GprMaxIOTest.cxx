@@ -3,6 +3,7 @@
 // is the voxel at x = i, y = j, z = k, air -1, each tissue the index of its line in materials.txt.
 #include "GprMaxIO.h"
 #include "IOError.h"
+#include "TestSupport.h"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +20,7 @@ namespace
 {
 fs::path scratch(const std::string& name)
 {
-  const fs::path p = fs::temp_directory_path() / ("gravida-gprmax-" + name);
+  const fs::path p = gravida::testing::scratchPath("gprmax", name);
   fs::remove_all(p);
   return p;
 }
