@@ -173,6 +173,12 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input,
   {
     const double total = static_cast<double>(out.size());
     int done = 0;
+    // Slicer contours its shared labelmap with each segment's value: one padded copy for all.
+    std::unique_ptr<PaddedLabelImage> padded;
+    if (o.method == ReconstructionMethod::Slicer)
+    {
+      padded = std::make_unique<PaddedLabelImage>(labels);
+    }
     for (auto& s : out)
     {
       if (s.labelVolume == 0)
@@ -182,7 +188,7 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input,
       reportProgress(progress, done++ / total, "meshing label " + std::to_string(s.label));
       const auto t0 = Clock::now();
       s.mesh = o.method == ReconstructionMethod::MarchingCubes ? marchingCubes(labels, s.label)
-                                                               : slicerChain(labels, s.label);
+                                                               : slicerChain(*padded, s.label);
       s.secondsMeshing = since(t0);
     }
   }

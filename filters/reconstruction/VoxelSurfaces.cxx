@@ -51,12 +51,12 @@ TriangleMesh indexToWorld(TriangleMesh mesh, const ImageGeometry& g)
   return mesh;
 }
 
-// Flying edges (plain or discrete) on the padded mask, geometry only.
+// Flying edges (plain or discrete) of `value` in a padded image, geometry only.
 template<typename TContour>
-vtkSmartPointer<TContour> maskContour(const LabelMap& labels, LabelValue label, double value)
+vtkSmartPointer<TContour> contour(vtkImageData* image, double value)
 {
   auto fe = vtkSmartPointer<TContour>::New();
-  fe->SetInputData(paddedMask(labels, label));
+  fe->SetInputData(image);
   fe->SetValue(0, value);
   fe->ComputeNormalsOff();
   fe->ComputeGradientsOff();
@@ -66,26 +66,58 @@ vtkSmartPointer<TContour> maskContour(const LabelMap& labels, LabelValue label, 
 
 } // namespace
 
+PaddedLabelImage::PaddedLabelImage(const LabelMap& labels)
+  : Geometry(labels.geometry)
+  , Image(vtkSmartPointer<vtkImageData>::New())
+{
+  const auto& n = labels.geometry.size;
+  Image->SetDimensions(n[0] + 2, n[1] + 2, n[2] + 2);
+  Image->SetOrigin(-1, -1, -1);
+  Image->SetSpacing(1, 1, 1);
+  Image->AllocateScalars(VTK_UNSIGNED_SHORT, 1);
+  static_assert(sizeof(LabelValue) == sizeof(unsigned short), "labels are VTK_UNSIGNED_SHORT");
+  auto* v = static_cast<LabelValue*>(Image->GetScalarPointer());
+  std::fill(v, v + static_cast<std::size_t>(n[0] + 2) * (n[1] + 2) * (n[2] + 2), LabelValue(0));
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+    {
+      const LabelValue* row = &labels.at(0, j, k);
+      std::copy(row, row + n[0],
+        v + 1 + static_cast<std::size_t>(n[0] + 2) * ((j + 1) + static_cast<std::size_t>(n[1] + 2) * (k + 1)));
+    }
+}
+
 TriangleMesh marchingCubes(const LabelMap& labels, LabelValue label)
 {
-  auto fe = maskContour<vtkFlyingEdges3D>(labels, label, 0.5);
+  auto fe = contour<vtkFlyingEdges3D>(paddedMask(labels, label), 0.5);
   fe->Update();
   return indexToWorld(toTriangleMesh(fe->GetOutput()), labels.geometry);
+}
+
+TriangleMesh discreteFlyingEdges(const PaddedLabelImage& labels, LabelValue label)
+{
+  auto fe = contour<vtkDiscreteFlyingEdges3D>(labels.image(), label);
+  fe->Update();
+  return indexToWorld(toTriangleMesh(fe->GetOutput()), labels.geometry());
 }
 
 TriangleMesh discreteFlyingEdges(const LabelMap& labels, LabelValue label)
 {
-  auto fe = maskContour<vtkDiscreteFlyingEdges3D>(labels, label, 1.0);
-  fe->Update();
-  return indexToWorld(toTriangleMesh(fe->GetOutput()), labels.geometry);
+  return discreteFlyingEdges(PaddedLabelImage(labels), label);
 }
 
 TriangleMesh slicerChain(const LabelMap& labels, LabelValue label)
 {
-  // As vtkBinaryLabelmapToClosedSurfaceConversionRule: discrete flying edges on the padded
-  // label in index space, windowed sinc with pass band 10^(-4 * 0.5) and 20 + 40 * 0.5
-  // iterations, normalised coordinates, then the index-to-world transform.
-  auto fe = maskContour<vtkDiscreteFlyingEdges3D>(labels, label, 1.0);
+  return slicerChain(PaddedLabelImage(labels), label);
+}
+
+TriangleMesh slicerChain(const PaddedLabelImage& labels, LabelValue label)
+{
+  // As vtkBinaryLabelmapToClosedSurfaceConversionRule: discrete flying edges of the segment's
+  // value on the padded (shared) labelmap in index space, windowed sinc with pass band
+  // 10^(-4 * 0.5) and 20 + 40 * 0.5 iterations, normalised coordinates, then the index-to-world
+  // transform.
+  auto fe = contour<vtkDiscreteFlyingEdges3D>(labels.image(), label);
   vtkNew<vtkWindowedSincPolyDataFilter> smooth;
   smooth->SetInputConnection(fe->GetOutputPort());
   const double factor = 0.5;
@@ -96,7 +128,7 @@ TriangleMesh slicerChain(const LabelMap& labels, LabelValue label)
   smooth->NonManifoldSmoothingOn();
   smooth->NormalizeCoordinatesOn();
   smooth->Update();
-  return indexToWorld(toTriangleMesh(smooth->GetOutput()), labels.geometry);
+  return indexToWorld(toTriangleMesh(smooth->GetOutput()), labels.geometry());
 }
 
 } // namespace gravida

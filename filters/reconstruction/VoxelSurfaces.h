@@ -4,20 +4,44 @@
 //   slicerChain    3D Slicer's closed-surface rule
 //   (vtkBinaryLabelmapToClosedSurfaceConversionRule):
 //                  discrete flying edges in index space, windowed-sinc smoothing, then to world.
-// Both pad the mask by one voxel (closed surfaces at the image border) and return closed,
+// All pad the map by one voxel (closed surfaces at the image border) and return closed,
 // outward-oriented meshes in LPS millimetres.
+//
+// The discrete two contour the label map itself, as Slicer does with a shared labelmap (discrete
+// flying edges with the segment's value on the whole map, no binary mask per segment): build a
+// PaddedLabelImage once and mesh every label from it, so that the baseline's time is Slicer's
+// (making a full binary mask per label cost a 48-label atlas more than the contouring).
 #pragma once
 
 #include "ImageVolume.h"
 #include "TriangleMesh.h"
 
+#include <vtkImageData.h>
+#include <vtkSmartPointer.h>
+
 namespace gravida
 {
+
+/// The label map in voxel index space, padded by one voxel of background all round, for the
+/// discrete baselines.
+class PaddedLabelImage
+{
+public:
+  explicit PaddedLabelImage(const LabelMap& labels);
+  const ImageGeometry& geometry() const { return Geometry; }
+  vtkImageData* image() const { return Image; }
+
+private:
+  ImageGeometry Geometry;
+  vtkSmartPointer<vtkImageData> Image;
+};
 
 TriangleMesh marchingCubes(const LabelMap& labels, LabelValue label);
 /// The raw discrete flying-edges surface (the first step of Slicer's chain, unsmoothed): a
 /// reference surface of the voxels themselves, between the label's voxel faces' corners.
 TriangleMesh discreteFlyingEdges(const LabelMap& labels, LabelValue label);
+TriangleMesh discreteFlyingEdges(const PaddedLabelImage& labels, LabelValue label);
 TriangleMesh slicerChain(const LabelMap& labels, LabelValue label);
+TriangleMesh slicerChain(const PaddedLabelImage& labels, LabelValue label);
 
 } // namespace gravida

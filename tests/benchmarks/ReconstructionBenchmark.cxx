@@ -365,12 +365,35 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
     LabelValue label = 0;
     double mean[2][2] = { { NAN, NAN }, { NAN, NAN } }, p95[2][2] = { { NAN, NAN }, { NAN, NAN } };
     double volErr[2] = { NAN, NAN };
+    double fineVolErr = NAN;  // the MLS mesh's volume against the 1 mm map's voxels
+    double thickVolErr = NAN; // the thick map's voxels against the 1 mm map's
+    double phaseSpread = NAN; // the thick map's voxels over the n choices of the first slice, max - min (%)
     std::size_t components = 0;
     std::size_t voxels = 0;
     std::vector<std::string> warnings;
   };
   std::vector<Row> rows(chosen.size());
   const auto histogram = labelHistogram(thick);
+  // The raw flying-edges references, one after the other (a VTK pipeline on one shared image is
+  // not for several threads).
+  std::map<LabelValue, TriangleMesh> rawReference;
+  {
+    const PaddedLabelImage finePadded(fine);
+    for (LabelValue v : chosen)
+      rawReference[v] = discreteFlyingEdges(finePadded, v);
+  }
+  // The truth of the volumes is the 1 mm map; the thick map's voxels are one systematic sample of
+  // it (Cavalieri), whose error the other choices of the first kept slice show.
+  std::map<LabelValue, double> fineVolume;
+  for (const auto& [v, c] : labelHistogram(fine))
+    fineVolume[v] = c * fine.geometry.voxelVolume();
+  std::map<LabelValue, std::vector<double>> phaseVolumes;
+  for (int first = 0; first < step; ++first)
+  {
+    const LabelMap shifted = keepEveryNthSlice(fine, step, first);
+    for (const auto& [v, c] : labelHistogram(shifted))
+      phaseVolumes[v].push_back(c * shifted.geometry.voxelVolume());
+  }
   vtkSMPTools::For(0, static_cast<vtkIdType>(chosen.size()),
     [&](vtkIdType r0, vtkIdType r1)
     {
@@ -389,7 +412,7 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
           const auto it = m.find(v);
           return it == m.end() ? none : it->second;
         };
-        const TriangleMesh refs[2] = { of(reference, row.label).mesh, discreteFlyingEdges(fine, row.label) };
+        const TriangleMesh refs[2] = { of(reference, row.label).mesh, rawReference.at(row.label) };
         vtkSmartPointer<vtkPolyData> refPd[2] = { toPolyData(refs[0]), toPolyData(refs[1]) };
         const TriangleMesh* meshes[2] = { &of(mls, row.label).mesh, &of(slicer, row.label).mesh };
         row.warnings = of(mls, row.label).warnings;
@@ -403,25 +426,40 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
           const MeshProperties p = computeMeshProperties(*meshes[m]);
           row.volErr[m] = labelVolume > 0 ? 100.0 * (p.signedVolume - labelVolume) / labelVolume : NAN;
           if (m == 0)
+          {
             row.components = p.components;
+            const auto f = fineVolume.find(row.label);
+            if (f != fineVolume.end() && f->second > 0)
+            {
+              row.fineVolErr = 100.0 * (p.signedVolume - f->second) / f->second;
+              row.thickVolErr = 100.0 * (labelVolume - f->second) / f->second;
+              const auto& pv = phaseVolumes.at(row.label);
+              row.phaseSpread = 100.0 * (*std::max_element(pv.begin(), pv.end()) - *std::min_element(pv.begin(), pv.end())) / f->second;
+            }
+          }
         }
       }
     });
   std::printf("# mean and p95 (mm) against the 1 mm map: S = Slicer's chain at 1 mm, F = raw discrete "
               "flying edges at 1 mm, avg = their average; ratio = mls / slicer; vol %% against the "
-              "thick map's voxels\n");
-  std::printf("%-5s %-28s %7s | %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s | %6s %6s %6s\n", "label", "name", "voxels",
-    "mS", "mF", "mavg", "slavg", "ratio", "p95S", "p95F", "p95avg", "slavg", "ratio", "vol%", "sl%", "comp");
+              "thick map's voxels; vol1%% the mls mesh's and thick%% the thick map's voxels against the 1 mm "
+              "map's voxels, phase%% the spread of the thick map's voxels over the %d choices of the first "
+              "kept slice (of the 1 mm volume)\n", step);
+  std::printf("%-5s %-28s %7s | %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s | %6s %6s %4s | %6s %6s %6s\n", "label", "name",
+    "voxels", "mS", "mF", "mavg", "slavg", "ratio", "p95S", "p95F", "p95avg", "slavg", "ratio", "vol%", "sl%", "comp",
+    "vol1%", "thick%", "phase%");
   std::vector<double> meanRatio[3], p95Ratio[3];
-  int volumeOk = 0, scored = 0;
+  int volumeOk = 0, scored = 0, fineOk = 0, thickOk = 0, closer = 0, spreadBelow4 = 0;
   for (const Row& row : rows)
   {
     auto avg = [](const double x[2]) { return 0.5 * (x[0] + x[1]); };
     const double mA = avg(row.mean[0]), sA = avg(row.mean[1]), pA = avg(row.p95[0]), psA = avg(row.p95[1]);
     const auto name = names.count(row.label) ? names.at(row.label) : std::string("-");
-    std::printf("%-5d %-28s %7zu | %6.3f %6.3f %6.3f %6.3f %6.2f | %6.3f %6.3f %6.3f %6.3f %6.2f | %6.2f %6.2f %4zu\n",
+    std::printf("%-5d %-28s %7zu | %6.3f %6.3f %6.3f %6.3f %6.2f | %6.3f %6.3f %6.3f %6.3f %6.2f | %6.2f %6.2f %4zu | "
+                "%6.2f %6.2f %6.2f\n",
       row.label, name.c_str(), row.voxels, row.mean[0][0], row.mean[0][1], mA, sA, mA / sA, row.p95[0][0],
-      row.p95[0][1], pA, psA, pA / psA, row.volErr[0], row.volErr[1], row.components);
+      row.p95[0][1], pA, psA, pA / psA, row.volErr[0], row.volErr[1], row.components, row.fineVolErr, row.thickVolErr,
+      row.phaseSpread);
     if (std::isnan(mA) || std::isnan(sA))
     {
       for (const auto& w : row.warnings)
@@ -437,6 +475,10 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
     meanRatio[2].push_back(mA / sA);
     p95Ratio[2].push_back(pA / psA);
     volumeOk += std::abs(row.volErr[0]) <= 2.0;
+    fineOk += std::abs(row.fineVolErr) <= 2.0;
+    thickOk += std::abs(row.thickVolErr) <= 2.0;
+    closer += std::abs(row.fineVolErr) <= std::abs(row.thickVolErr);
+    spreadBelow4 += row.phaseSpread <= 4.0;
   }
   const char* refName[3] = { "Slicer 1 mm", "flying edges 1 mm", "average" };
   for (int f = 0; f < 3; ++f)
@@ -453,6 +495,10 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
   std::printf("# mls volume within 2 %% of the thick map's for %d of %d labels; wall time mls / slicer %.2f "
               "(%.2f s / %.2f s)\n",
     volumeOk, scored, tMls / tSlicer, tMls, tSlicer);
+  std::printf("# against the 1 mm map's voxels: mls volume within 2 %% for %d of %d labels, the thick map's own "
+              "voxels within 2 %% for %d; mls at least as near as the thick map for %d; the thick map's spread over "
+              "the first slice within 4 %% (+-2 %%) for %d\n",
+    fineOk, scored, thickOk, closer, spreadBelow4);
   if (nesting)
   {
     // Self-intersections (CGAL), every label's mesh.

@@ -1,7 +1,8 @@
 // Stages of the reconstruction split out of TissueReconstruction.cxx, each against a truth of its
 // own (the whole method is tested end to end in ReconstructionTest.cxx):
 //   VoxelSurfaces  a single voxel's surface is the octahedron of its face centres (volume 1/6 of
-//                  the voxel, on an anisotropic grid too); a ball of voxels keeps its volume;
+//                  the voxel, on an anisotropic grid too), also among other labels of a shared
+//                  map; a ball of voxels keeps its volume;
 //   FarFromPoints  never says "far" where brute force finds a point within the radius;
 //   StrayPieces    a speck in the background is dropped with a warning, the supported piece kept.
 #include "AnalyticMeshes.h"
@@ -51,6 +52,29 @@ TEST(VoxelSurfaces, OneVoxelIsTheOctahedronOfItsFaceCentres)
       EXPECT_NEAR(p.signedVolume, voxel / 6, 1e-9 * voxel) << spacing.transpose();
     }
   }
+}
+
+// Slicer contours a shared labelmap with each segment's value (PaddedLabelImage): a voxel with
+// neighbours of other labels on every face is still the octahedron of its face centres, and so is
+// one on the image border among labels beyond a byte.
+TEST(VoxelSurfaces, ALabelAmongOthersIsContouredByItsValue)
+{
+  ImageGeometry g;
+  g.size = { 3, 3, 3 };
+  g.spacing = Eigen::Vector3d(1, 1, 4);
+  LabelMap m(g, 300);
+  m.at(1, 1, 1) = 7;
+  m.at(0, 1, 1) = 301;
+  const PaddedLabelImage shared(m);
+  for (LabelValue v : { LabelValue(7), LabelValue(301) })
+  {
+    const TriangleMesh s = discreteFlyingEdges(shared, v);
+    const MeshProperties p = computeMeshProperties(s);
+    EXPECT_TRUE(p.closed) << v;
+    EXPECT_EQ(s.triangles.size(), 8u) << v;
+    EXPECT_NEAR(p.signedVolume, 4.0 / 6, 1e-9) << v;
+  }
+  EXPECT_TRUE(discreteFlyingEdges(shared, 9).empty()); // a value the map does not hold
 }
 
 TEST(VoxelSurfaces, ABallOfVoxelsKeepsItsVolume)
