@@ -81,7 +81,7 @@ PaddedLabelImage::PaddedLabelImage(const LabelMap& labels)
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
     {
-      const LabelValue* row = &labels.at(0, j, k);
+      const LabelValue* row = labels.data.data() + labels.geometry.linearIndex(0, j, k);
       std::copy(row, row + n[0],
         v + 1 + static_cast<std::size_t>(n[0] + 2) * ((j + 1) + static_cast<std::size_t>(n[1] + 2) * (k + 1)));
     }

@@ -23,7 +23,7 @@ namespace gravida
 {
 
 /// The label map in voxel index space, padded by one voxel of background all round, for the
-/// discrete baselines.
+/// discrete baselines. Label 0 is the background (and the padding): its surface is not closed.
 class PaddedLabelImage
 {
 public:

@@ -387,12 +387,15 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
   std::map<LabelValue, double> fineVolume;
   for (const auto& [v, c] : labelHistogram(fine))
     fineVolume[v] = c * fine.geometry.voxelVolume();
-  std::map<LabelValue, std::vector<double>> phaseVolumes;
+  std::map<LabelValue, std::vector<double>> phaseVolumes; // a phase that misses a label: 0
+  for (LabelValue v : chosen)
+    phaseVolumes[v].assign(step, 0.0);
   for (int first = 0; first < step; ++first)
   {
     const LabelMap shifted = keepEveryNthSlice(fine, step, first);
     for (const auto& [v, c] : labelHistogram(shifted))
-      phaseVolumes[v].push_back(c * shifted.geometry.voxelVolume());
+      if (phaseVolumes.count(v))
+        phaseVolumes[v][first] = c * shifted.geometry.voxelVolume();
   }
   vtkSMPTools::For(0, static_cast<vtkIdType>(chosen.size()),
     [&](vtkIdType r0, vtkIdType r1)
@@ -449,7 +452,8 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
     "voxels", "mS", "mF", "mavg", "slavg", "ratio", "p95S", "p95F", "p95avg", "slavg", "ratio", "vol%", "sl%", "comp",
     "vol1%", "thick%", "phase%");
   std::vector<double> meanRatio[3], p95Ratio[3];
-  int volumeOk = 0, scored = 0, fineOk = 0, thickOk = 0, closer = 0, spreadBelow4 = 0;
+  int volumeOk = 0, scored = 0, fineOk = 0, thickOk = 0, closer = 0, spreadBelow4 = 0, stableOk = 0, unstableOk = 0;
+  std::vector<double> spreads, mlsToFine, thickToFine;
   for (const Row& row : rows)
   {
     auto avg = [](const double x[2]) { return 0.5 * (x[0] + x[1]); };
@@ -479,6 +483,15 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
     thickOk += std::abs(row.thickVolErr) <= 2.0;
     closer += std::abs(row.fineVolErr) <= std::abs(row.thickVolErr);
     spreadBelow4 += row.phaseSpread <= 4.0;
+    // The target docs/reconstruction.md proposes: within 2 % of the thick map's volume where that
+    // is stable (spread <= 4 %), elsewhere within half the spread of the 1 mm volume.
+    if (row.phaseSpread <= 4.0)
+      stableOk += std::abs(row.volErr[0]) <= 2.0;
+    else
+      unstableOk += std::abs(row.fineVolErr) <= 0.5 * row.phaseSpread;
+    spreads.push_back(row.phaseSpread);
+    mlsToFine.push_back(std::abs(row.fineVolErr));
+    thickToFine.push_back(std::abs(row.thickVolErr));
   }
   const char* refName[3] = { "Slicer 1 mm", "flying edges 1 mm", "average" };
   for (int f = 0; f < 3; ++f)
@@ -499,6 +512,12 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
               "voxels within 2 %% for %d; mls at least as near as the thick map for %d; the thick map's spread over "
               "the first slice within 4 %% (+-2 %%) for %d\n",
     fineOk, scored, thickOk, closer, spreadBelow4);
+  std::printf("# median |mls - 1 mm| %.2f %%, median |thick - 1 mm| %.2f %%, the thick map's spread median %.2f %% "
+              "(max %.2f %%); proposed target: %d of %d stable labels within 2 %% of the thick map, %d of %d others "
+              "within half their spread of the 1 mm volume\n",
+    median(mlsToFine), median(thickToFine), median(spreads),
+    spreads.empty() ? NAN : *std::max_element(spreads.begin(), spreads.end()), stableOk, spreadBelow4, unstableOk,
+    scored - spreadBelow4);
   if (nesting)
   {
     // Self-intersections (CGAL), every label's mesh.

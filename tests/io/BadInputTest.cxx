@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -137,12 +138,14 @@ TEST(TestScratch, FoldersAreRemovedWhenTheirProcessEnds)
 {
   const fs::path parents = gravida::testing::scratchPath("scratch-check", "parent.txt");
   std::ofstream(parents) << "kept";
+  std::fflush(nullptr);
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0)
   {
     const fs::path mine = gravida::testing::scratchPath("scratch-check", "child.txt");
     std::ofstream(mine) << "removed";
+    ::unsetenv("GRAVIDA_KEEP_SCRATCH"); // the README's way to keep them must not fail this test
     std::exit(fs::exists(mine) ? 0 : 3);
   }
   int status = 0;

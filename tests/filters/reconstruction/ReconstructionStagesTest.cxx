@@ -75,6 +75,19 @@ TEST(VoxelSurfaces, ALabelAmongOthersIsContouredByItsValue)
     EXPECT_NEAR(p.signedVolume, 4.0 / 6, 1e-9) << v;
   }
   EXPECT_TRUE(discreteFlyingEdges(shared, 9).empty()); // a value the map does not hold
+  // Rows copied where they belong: on a 4 x 3 x 2 map the voxel's surface is centred on it.
+  ImageGeometry h;
+  h.size = { 4, 3, 2 };
+  h.spacing = Eigen::Vector3d(1, 2, 4);
+  h.origin = Eigen::Vector3d(10, 20, 30);
+  LabelMap n(h, 0);
+  n.at(2, 1, 0) = 7;
+  n.at(0, 2, 1) = 5;
+  const TriangleMesh s = discreteFlyingEdges(PaddedLabelImage(n), 7);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& q : s.points)
+    centre += q / double(s.points.size());
+  EXPECT_LT((centre - h.indexToWorld(Eigen::Vector3d(2, 1, 0))).norm(), 1e-9);
 }
 
 TEST(VoxelSurfaces, ABallOfVoxelsKeepsItsVolume)
