@@ -10,7 +10,7 @@
 // The discrete two contour the label map itself, as Slicer does with a shared labelmap (discrete
 // flying edges with the segment's value on the whole map, no binary mask per segment): build a
 // PaddedLabelImage once and mesh every label from it, so that the baseline's time is Slicer's
-// (making a full binary mask per label cost a 48-label atlas more than the contouring).
+// (a full binary mask per label was a third of the chain's time on a 48-label atlas).
 #pragma once
 
 #include "ImageVolume.h"
