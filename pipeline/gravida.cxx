@@ -338,6 +338,14 @@ int main(int argc, char** argv)
   recon->add_option("--k", rj.options.neighbours, "Neighbours of the PCA normals (default from the spacing, 50-120)");
   recon->add_option("--support", rj.options.support, "MLS support h, mm (default 1.6 x the coarsest spacing, at least 2.5 x the finest)");
   recon->add_option("--outlier-threshold", rj.options.outlierThreshold, "Final Plane Fit Criterion bound, mm");
+  recon->add_option("--outlier-iterations", rj.options.outlierIterations,
+    "mls, poisson: Plane Fit Criterion passes (default 3, the paper's; 1 is as good on the "
+    "atlases and phantoms measured, docs/reconstruction.md; 0 skips the outlier removal)");
+  bool noNormalsAfterOutliers = false, noNormalsAfterSmoothing = false;
+  recon->add_flag("--no-normals-after-outliers", noNormalsAfterOutliers,
+    "mls, poisson: keep the raw samples' PCA normals through the outlier removal (faster)");
+  recon->add_flag("--no-normals-after-smoothing", noNormalsAfterSmoothing,
+    "mls, poisson: keep the normals of before the smoothing projection (faster)");
   recon->add_option("--format", rj.format, "vtp, stl, ply or obj")->check(CLI::IsMember({ "vtp", "stl", "ply", "obj" }));
   recon->add_option("-o,--output", reconOut, "Output folder")->required();
 
@@ -534,6 +542,8 @@ int main(int argc, char** argv)
         rj.labelTable = reconTable;
       rj.options.method = gravida::reconstructionMethod(reconMethod);
       rj.options.fit = gravida::mlsFit(reconFit);
+      rj.options.normalsAfterOutliers = !noNormalsAfterOutliers;
+      rj.options.normalsAfterSmoothing = !noNormalsAfterSmoothing;
       rj.outputFolder = reconOut;
       gravida::TerminalProgress bar(quiet);
       gravida::runReconstructJob(rj, std::cout, bar.callback("reconstruct"));

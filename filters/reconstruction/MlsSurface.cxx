@@ -328,7 +328,10 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points,
   {
     tree = std::make_shared<PointCloudIndex>(points);
   }
-  normals = estimatePcaNormals(points, normals, o.normalNeighbours, *tree);
+  if (o.normalsAfterOutliers)
+  {
+    normals = estimatePcaNormals(points, normals, o.normalNeighbours, *tree);
+  }
   // Smoothing: every sample onto the PSS it defines.
   {
     std::vector<Eigen::Vector3d> projected(points.size());
@@ -343,7 +346,10 @@ MlsFilterReport filterPointSet(std::vector<Eigen::Vector3d>& points,
     }
     tree.reset();
     points.swap(projected);
-    normals = estimatePcaNormals(points, normals, o.normalNeighbours);
+    if (o.normalsAfterSmoothing)
+    {
+      normals = estimatePcaNormals(points, normals, o.normalNeighbours);
+    }
   }
   return report;
 }

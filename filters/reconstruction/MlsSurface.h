@@ -109,6 +109,8 @@ struct MlsFilterOptions
   int outlierIterations = 3;   ///< seed 001: "the number of iterations can be fixed to 3"
   int minNeighbours = 8;       ///< samples with fewer neighbours within h are outliers
   int normalNeighbours = 60;   ///< k of the PCA normals, re-estimated after each step
+  bool normalsAfterOutliers = true;  ///< re-estimate the normals after the outlier removal
+  bool normalsAfterSmoothing = true; ///< re-estimate the normals after the smoothing projection
 };
 
 struct MlsFilterReport

@@ -62,7 +62,7 @@ ReconstructionOptions resolvedOptions(const ReconstructionOptions& options,
   ReconstructionOptions o = options;
   const double finest = grid.spacing.minCoeff();
   const double coarsest = grid.spacing.maxCoeff();
-  if (o.resolution < 0 || o.support < 0 || o.outlierThreshold < 0 || o.neighbours < 0 ||
+  if (o.resolution < 0 || o.support < 0 || o.outlierThreshold < 0 || o.neighbours < 0 || o.outlierIterations < 0 ||
       o.holeThreshold < 0)
   {
     throw std::invalid_argument("reconstruction parameters must not be negative");

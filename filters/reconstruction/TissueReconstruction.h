@@ -59,6 +59,13 @@ struct ReconstructionOptions
   double support = 0;          ///< MLS support h (mm); 0: 1.6 x the coarsest spacing, at least 2.5 x the finest
   double outlierThreshold = 0; ///< final Plane Fit Criterion bound (mm); 0: 0.6 x coarsest spacing
   std::size_t speckVoxels = 8; ///< connected pieces of a label smaller than this are specks
+  /// Plane Fit Criterion passes of the outlier removal (seed 001: 3); 0 skips it.
+  int outlierIterations = 3;
+  /// The PCA normals are estimated on the raw samples and, by default, again after the outlier
+  /// removal and after the smoothing projection (seed 001: after each major step). The later two
+  /// passes can be skipped for speed (costs and gains in docs/reconstruction.md).
+  bool normalsAfterOutliers = true;
+  bool normalsAfterSmoothing = true;
   /// mls only: a tissue whose MLS mesh bridges a hole in its sampling wider than this (mm) is
   /// meshed by Poisson instead; 0: 2 x the support, at least 10 mm; infinity: never.
   double holeThreshold = 0;

@@ -161,6 +161,9 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
       fo.outlierThreshold = o.outlierThreshold;
       fo.normalNeighbours = std::max(k, 3);
       fo.sphereFit = o.fit == MlsFit::Sphere;
+      fo.outlierIterations = o.outlierIterations;
+      fo.normalsAfterOutliers = o.normalsAfterOutliers;
+      fo.normalsAfterSmoothing = o.normalsAfterSmoothing;
       filterPointSet(pts, normals, fo, tree, &tags);
     }
     const double tFilter = since(t0);

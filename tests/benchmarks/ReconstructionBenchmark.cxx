@@ -359,6 +359,19 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
   auto reference = timed(fine, chosen, chosenOptions, ReconstructionMethod::Slicer, tRef);
   std::printf("# wall time on the 1 x 1 x %g mm map: mls %.2f s, slicer %.2f s, ratio %.2f\n", thick.geometry.spacing[2], tMls,
     tSlicer, tMls / tSlicer);
+  {
+    // The steps' seconds, each interface's normals and filtering counted once (they are shared by
+    // its two tissues' figures, so the tissues' sums would count them twice).
+    double sampling = 0, meshing = 0;
+    for (const auto& [v, s] : mls)
+    {
+      sampling += s.secondsSampling;
+      meshing += s.secondsMeshing;
+    }
+    std::printf("# mls steps: sampling %.2f s, meshing %.2f s (summed over the labels), normals and filtering the "
+                "rest: %.2f s\n",
+      sampling, meshing, tMls - sampling - meshing);
+  }
   // Per label: [method][reference] mean and p95; the thick map's voxel volume.
   struct Row
   {
@@ -587,6 +600,14 @@ int main(int argc, char** argv)
       chosenOptions.neighbours = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--support") && i + 1 < argc)
       chosenOptions.support = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--resolution") && i + 1 < argc)
+      chosenOptions.resolution = std::stod(argv[++i]);
+    else if (!std::strcmp(argv[i], "--outlier-iterations") && i + 1 < argc)
+      chosenOptions.outlierIterations = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-normals-after-outliers"))
+      chosenOptions.normalsAfterOutliers = false;
+    else if (!std::strcmp(argv[i], "--no-normals-after-smoothing"))
+      chosenOptions.normalsAfterSmoothing = false;
     else if (!std::strcmp(argv[i], "--unbounded"))
       chosenOptions.boundByLabelMap = false;
     else if (!std::strcmp(argv[i], "--keep-partition-pieces"))

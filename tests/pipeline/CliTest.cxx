@@ -185,6 +185,23 @@ TEST(Cli, ReconstructWritesClosedMeshesAndAReport)
   ASSERT_EQ(rp.code, 0) << rp.err;
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(planar / "report.json"))["fit"], "plane");
   EXPECT_TRUE(computeMeshProperties(readMesh(planar / "fetal_body.vtp")).closed);
+  // The faster filtering (docs/reconstruction.md): one Plane Fit pass, the raw normals kept; said
+  // in the report.
+  const fs::path lean = scratch("recon8lean");
+  const CliRun rl = gravidaRun("reconstruct " + (ph / "labels.nii.gz").string() +
+                               " --only 6 --outlier-iterations 1 --no-normals-after-outliers "
+                               "--no-normals-after-smoothing -o " + lean.string());
+  ASSERT_EQ(rl.code, 0) << rl.err;
+  const auto leanReport = nlohmann::json::parse(std::ifstream(lean / "report.json"));
+  EXPECT_EQ(leanReport["outlier_iterations"], 1);
+  EXPECT_FALSE(leanReport["normals_after_outliers"].get<bool>());
+  EXPECT_FALSE(leanReport["normals_after_smoothing"].get<bool>());
+  EXPECT_TRUE(computeMeshProperties(readMesh(lean / "fetal_body.vtp")).closed);
+  const CliRun negative = gravidaRun("reconstruct " + (ph / "labels.nii.gz").string() +
+                                     " --outlier-iterations -1 -o " + scratch("never").string());
+  EXPECT_EQ(negative.code, 1);
+  EXPECT_NE(negative.err.find("must not be negative"), std::string::npos) << negative.err;
+  EXPECT_FALSE(fs::exists(scratch("never")));
   // Bad parameters: an error naming the problem and nothing written.
   const CliRun bad = gravidaRun("reconstruct " + (ph / "labels.nii.gz").string() + " --support 0.1 -o " + scratch("never").string());
   EXPECT_EQ(bad.code, 1);

@@ -300,6 +300,18 @@ TEST(TissueReconstruction, MlsBeatsTheStaircaseOnAnisotropicSpheres)
     eSlicer.mean,
     eMc.mean,
     surfaceOf(mls, 1).largestHole);
+  // The faster filtering (one Plane Fit pass, the raw samples' normals kept) holds the same
+  // bounds against the exact sphere.
+  ReconstructionOptions lean;
+  lean.outlierIterations = 1;
+  lean.normalsAfterOutliers = false;
+  lean.normalsAfterSmoothing = false;
+  const auto fast = reconstructTissues(m, { 1 }, lean);
+  const Error eFast = radialError(surfaceOf(fast, 1).mesh, 14);
+  EXPECT_TRUE(surfaceOf(fast, 1).closed);
+  EXPECT_LT(eFast.mean, 0.6 * eSlicer.mean) << "MLS, faster filtering " << eFast.mean;
+  EXPECT_NEAR(surfaceOf(fast, 1).meshVolume, v, 0.05 * v);
+  std::printf("intact sphere, faster filtering: mls %.3f mm\n", eFast.mean);
 }
 
 TEST(TissueReconstruction, PoissonOnAnIntactSphereIsCloseToTheTruth)
