@@ -111,6 +111,9 @@ void vtkGravidaTissueReconstruction::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Method: " << gravida::toString(methodOf(this->Method)) << "\n";
   os << indent << "SphereFit: " << (this->SphereFit ? "on" : "off") << "\n";
   os << indent << "AdaptiveSupport: " << (this->AdaptiveSupport ? "on" : "off") << "\n";
+  os << indent << "OutlierIterations: " << this->OutlierIterations << "\n";
+  os << indent << "NormalsAfterOutliers: " << (this->NormalsAfterOutliers ? "on" : "off") << "\n";
+  os << indent << "NormalsAfterSmoothing: " << (this->NormalsAfterSmoothing ? "on" : "off") << "\n";
   os << indent << "Resolution: " << this->Resolution << "\n";
   os << indent << "Support: " << this->Support << "\n";
   os << indent << "Neighbours: " << this->Neighbours << "\n";
@@ -178,6 +181,9 @@ int vtkGravidaTissueReconstruction::RequestData(
     o.method = methodOf(this->Method);
     o.fit = this->SphereFit ? gravida::MlsFit::Sphere : gravida::MlsFit::Plane;
     o.adaptiveSupport = this->AdaptiveSupport;
+    o.outlierIterations = this->OutlierIterations;
+    o.normalsAfterOutliers = this->NormalsAfterOutliers;
+    o.normalsAfterSmoothing = this->NormalsAfterSmoothing;
     o.resolution = this->Resolution;
     o.support = this->Support;
     o.neighbours = this->Neighbours;

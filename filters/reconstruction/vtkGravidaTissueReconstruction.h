@@ -70,6 +70,20 @@ public:
   ///@}
 
   ///@{
+  /** MLS and Poisson: the filtering's steps (ReconstructionOptions): Plane Fit passes (default
+   * 3; 0 skips the outlier removal) and whether the PCA normals are estimated again after the
+   * outlier removal and after the smoothing projection (both on by default). */
+  vtkSetClampMacro(OutlierIterations, int, 0, VTK_INT_MAX);
+  vtkGetMacro(OutlierIterations, int);
+  vtkSetMacro(NormalsAfterOutliers, bool);
+  vtkGetMacro(NormalsAfterOutliers, bool);
+  vtkBooleanMacro(NormalsAfterOutliers, bool);
+  vtkSetMacro(NormalsAfterSmoothing, bool);
+  vtkGetMacro(NormalsAfterSmoothing, bool);
+  vtkBooleanMacro(NormalsAfterSmoothing, bool);
+  ///@}
+
+  ///@{
   /**
    * Lengths in mm and counts, 0 for the automatic value (TissueReconstruction.h): the marching
    * grid (Resolution), the MLS support h (Support), k of the PCA normals (Neighbours), the final
@@ -112,6 +126,9 @@ protected:
   int Method = MLS;
   bool SphereFit = true;
   bool AdaptiveSupport = false;
+  int OutlierIterations = 3;
+  bool NormalsAfterOutliers = true;
+  bool NormalsAfterSmoothing = true;
   double Resolution = 0;
   double Support = 0;
   int Neighbours = 0;

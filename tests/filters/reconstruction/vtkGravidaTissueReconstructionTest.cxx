@@ -102,6 +102,22 @@ TEST(vtkGravidaTissueReconstruction, NestedSpheresOnAnObliqueGridComeOutInTheWor
     EXPECT_EQ(poly->GetFieldData()->GetArray("label")->GetTuple1(0), b == 0 ? 1 : 2);
     EXPECT_EQ(vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("method"))->GetValue(0), "mls");
   }
+  // The faster filtering (one Plane Fit pass, the raw normals kept) through the filter: the same
+  // volumes within 3 %.
+  filter->SetOutlierIterations(1);
+  filter->NormalsAfterOutliersOff();
+  filter->NormalsAfterSmoothingOff();
+  filter->Update();
+  ASSERT_STREQ(filter->GetLastError(), "");
+  ASSERT_EQ(filter->GetOutput()->GetNumberOfBlocks(), 2u);
+  for (unsigned int b = 0; b < 2; ++b)
+  {
+    const gravida::MeshProperties p =
+      gravida::computeMeshProperties(gravida::toTriangleMesh(vtkPolyData::SafeDownCast(filter->GetOutput()->GetBlock(b))));
+    const double expected = b == 0 ? outer - inner : inner;
+    EXPECT_TRUE(p.closed);
+    EXPECT_NEAR(p.signedVolume, expected, 0.03 * expected) << "faster filtering, block " << b;
+  }
   // Only label 2, by the staircase baseline.
   filter->AddLabel(2);
   filter->SetMethod(vtkGravidaTissueReconstruction::MarchingCubes);
