@@ -328,10 +328,16 @@ void checkNesting(const char* method, const std::map<LabelValue, TissueSurface>&
 }
 
 int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, const ReconstructionOptions& chosenOptions,
-  bool nesting)
+  bool nesting, const char* writeLabels)
 {
   const LabelMap fine = readLabelMap(path);
   const LabelMap thick = keepEveryNthSlice(fine, step);
+  if (writeLabels)
+  {
+    // The thick map, for gravida reconstruct and a look.
+    writeLabelMap(writeLabels, thick);
+    std::printf("# wrote %s\n", writeLabels);
+  }
   const auto names = atlasNames(path);
   if (chosen.empty())
     for (const auto& [v, count] : labelHistogram(fine))
@@ -636,7 +642,7 @@ int main(int argc, char** argv)
     }
   }
   if (!atlas.empty())
-    return runAtlas(atlas, atlasLabels, step, chosenOptions, nesting);
+    return runAtlas(atlas, atlasLabels, step, chosenOptions, nesting, writeLabels);
   if (methods.empty())
     methods = { ReconstructionMethod::MLS,
       ReconstructionMethod::Poisson,
