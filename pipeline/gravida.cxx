@@ -339,8 +339,8 @@ int main(int argc, char** argv)
   recon->add_option("--support", rj.options.support, "MLS support h, mm (default 1.6 x the coarsest spacing, at least 2.5 x the finest)");
   recon->add_option("--outlier-threshold", rj.options.outlierThreshold, "Final Plane Fit Criterion bound, mm");
   recon->add_option("--outlier-iterations", rj.options.outlierIterations,
-    "mls, poisson: Plane Fit Criterion passes (default 3, the paper's; 1 is as good on the "
-    "atlases and phantoms measured, docs/reconstruction.md; 0 skips the outlier removal)");
+    "mls, poisson: Plane Fit Criterion passes (default 3, the paper's; 1, at the final bound "
+    "at once, gave the same atlas figures, docs/reconstruction.md; 0 skips the outlier removal)");
   bool noNormalsAfterOutliers = false, noNormalsAfterSmoothing = false;
   recon->add_flag("--no-normals-after-outliers", noNormalsAfterOutliers,
     "mls, poisson: keep the raw samples' PCA normals through the outlier removal (faster)");

@@ -374,8 +374,8 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
       sampling += s.secondsSampling;
       meshing += s.secondsMeshing;
     }
-    std::printf("# mls steps: sampling %.2f s, meshing %.2f s (summed over the labels), normals and filtering the "
-                "rest: %.2f s\n",
+    std::printf("# mls steps: sampling %.2f s, meshing %.2f s (summed over the labels), the rest (normals, "
+                "filtering, the partition's set-up, the report): %.2f s\n",
       sampling, meshing, tMls - sampling - meshing);
   }
   // Per label: [method][reference] mean and p95; the thick map's voxel volume.
