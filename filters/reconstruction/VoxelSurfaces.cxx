@@ -16,26 +16,35 @@ namespace gravida
 {
 namespace
 {
-// A padded binary mask of one label in voxel index space (one voxel of background all round).
-vtkSmartPointer<vtkImageData> paddedMask(const LabelMap& labels, LabelValue label)
+// The label map in voxel index space with one voxel of background (0) all round, each label
+// value v stored as value(v) in scalars of VTK type `type` (C++ type T).
+template<typename T, typename F>
+vtkSmartPointer<vtkImageData> paddedImage(const LabelMap& labels, int type, F value)
 {
   const auto& n = labels.geometry.size;
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->SetDimensions(n[0] + 2, n[1] + 2, n[2] + 2);
   image->SetOrigin(-1, -1, -1);
   image->SetSpacing(1, 1, 1);
-  image->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
-  auto* v = static_cast<unsigned char*>(image->GetScalarPointer());
-  std::fill(v, v + static_cast<std::size_t>(n[0] + 2) * (n[1] + 2) * (n[2] + 2), 0);
+  image->AllocateScalars(type, 1);
+  auto* v = static_cast<T*>(image->GetScalarPointer());
+  std::fill(v, v + static_cast<std::size_t>(n[0] + 2) * (n[1] + 2) * (n[2] + 2), T(0));
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i)
-      {
-        v[(i + 1) + static_cast<std::size_t>(n[0] + 2) *
-                      ((j + 1) + static_cast<std::size_t>(n[1] + 2) * (k + 1))] =
-          labels.at(i, j, k) == label ? 1 : 0;
-      }
+    {
+      const LabelValue* row = labels.data.data() + labels.geometry.linearIndex(0, j, k);
+      std::transform(row, row + n[0],
+        v + 1 + static_cast<std::size_t>(n[0] + 2) * ((j + 1) + static_cast<std::size_t>(n[1] + 2) * (k + 1)),
+        value);
+    }
   return image;
+}
+
+// A padded binary mask of one label.
+vtkSmartPointer<vtkImageData> paddedMask(const LabelMap& labels, LabelValue label)
+{
+  return paddedImage<unsigned char>(
+    labels, VTK_UNSIGNED_CHAR, [label](LabelValue v) { return static_cast<unsigned char>(v == label); });
 }
 
 TriangleMesh indexToWorld(TriangleMesh mesh, const ImageGeometry& g)
@@ -68,23 +77,9 @@ vtkSmartPointer<TContour> contour(vtkImageData* image, double value)
 
 PaddedLabelImage::PaddedLabelImage(const LabelMap& labels)
   : Geometry(labels.geometry)
-  , Image(vtkSmartPointer<vtkImageData>::New())
+  , Image(paddedImage<LabelValue>(labels, VTK_UNSIGNED_SHORT, [](LabelValue v) { return v; }))
 {
-  const auto& n = labels.geometry.size;
-  Image->SetDimensions(n[0] + 2, n[1] + 2, n[2] + 2);
-  Image->SetOrigin(-1, -1, -1);
-  Image->SetSpacing(1, 1, 1);
-  Image->AllocateScalars(VTK_UNSIGNED_SHORT, 1);
   static_assert(sizeof(LabelValue) == sizeof(unsigned short), "labels are VTK_UNSIGNED_SHORT");
-  auto* v = static_cast<LabelValue*>(Image->GetScalarPointer());
-  std::fill(v, v + static_cast<std::size_t>(n[0] + 2) * (n[1] + 2) * (n[2] + 2), LabelValue(0));
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-    {
-      const LabelValue* row = labels.data.data() + labels.geometry.linearIndex(0, j, k);
-      std::copy(row, row + n[0],
-        v + 1 + static_cast<std::size_t>(n[0] + 2) * ((j + 1) + static_cast<std::size_t>(n[1] + 2) * (k + 1)));
-    }
 }
 
 TriangleMesh marchingCubes(const LabelMap& labels, LabelValue label)
