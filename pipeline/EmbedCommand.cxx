@@ -331,6 +331,8 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     deformation["far_points_moved"] = hl.farPointsMoved;
     deformation["bulk_skin_points"] = hl.bulkTargets;
     deformation["wall_targets"] = hl.wallTargets;
+    deformation["bone_cover"] = { { "mm", hl.boneCover },
+      { "bulk_targets_stopped", hl.boneStops } };
     if (hl.bulkTargets > 0)
     {
       deformation["bulk_skin_to_body_mm"] = { { "mean", hl.fitMean },

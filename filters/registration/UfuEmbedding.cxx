@@ -117,6 +117,7 @@ BulkSkin hostUterusInBody(WomanModel& model,
   const TriangleMesh& uterus,
   const std::vector<NamedMesh>& maternal,
   std::optional<double> highestUterus,
+  const std::vector<const TriangleMesh*>& bones,
   EmbeddingReport& report,
   const ProgressCallback& progress)
 {
@@ -238,7 +239,8 @@ BulkSkin hostUterusInBody(WomanModel& model,
     wall,
     options.deformation,
     &hf.field,
-    [&](double f, const std::string& step) { reportProgress(progress, 0.36 + 0.09 * f, step); });
+    [&](double f, const std::string& step) { reportProgress(progress, 0.36 + 0.09 * f, step); },
+    bones);
   hf.body = foldFigures(before, model.body.points);
   if (!navel.empty())
   {
@@ -517,8 +519,20 @@ WomanModel embedUfu(const UfuEmbeddingInput& input,
   }
   // The body deformed to host the uterus (when it does not fit, or when asked).
   transformMesh(uterusEnvelope, Eigen::Affine3d(pose.matrix()));
-  const BulkSkin bulkSkin = hostUterusInBody(
-    model, options, bodyLandmarks, uterusEnvelope, maternal, input.highestUterus, report, progress);
+  std::vector<const TriangleMesh*> boneSurfaces;
+  for (const auto& bone : bones)
+  {
+    boneSurfaces.push_back(&bone.mesh);
+  }
+  const BulkSkin bulkSkin = hostUterusInBody(model,
+    options,
+    bodyLandmarks,
+    uterusEnvelope,
+    maternal,
+    input.highestUterus,
+    boneSurfaces,
+    report,
+    progress);
   reportProgress(progress, 0.45, "collision model of the body");
   // The body: rigid for now, in the slot of the FFD lattice. Its collision model usually needs the
   // gap between the thighs closed (makeCollisionModel does that when the hull crosses itself).

@@ -218,6 +218,14 @@ void UterusHostingOptions::validate() const
   {
     throw std::invalid_argument("at least one correspondence round is needed");
   }
+  if (!(boneCover >= 0) || !std::isfinite(boneCover))
+  {
+    throw std::invalid_argument("the bones' cover must be 0 or more mm");
+  }
+  if (!(wallMargin >= 0) || !std::isfinite(wallMargin))
+  {
+    throw std::invalid_argument("the wall's margin must be 0 or more mm");
+  }
   if (!(wallSpread >= 0) || !std::isfinite(wallSpread))
   {
     throw std::invalid_argument("the wall's spread must be 0 or more mm");
@@ -243,7 +251,8 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   double wall,
   const UterusHostingOptions& o,
   UterusHostingReport* reportOut,
-  const ProgressCallback& progress)
+  const ProgressCallback& progress,
+  const std::vector<const TriangleMesh*>& bones)
 {
   o.validate();
   const auto t0 = std::chrono::steady_clock::now();
@@ -400,6 +409,26 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   auto followDistance = [&](const Vec& q)
   { return std::min(bulk->distanceToBorder(q), uterusTop + o.aboveFundus - q.z()); };
   auto fade = [&](const Vec& q) { return smoothstep(followDistance(q) / o.fadeWidth); };
+  // The bones the skin must cover (one surface: only the unsigned distance is used).
+  std::unique_ptr<TriangleMeshDistance> boneDistance;
+  if (o.boneCover > 0)
+  {
+    TriangleMesh all;
+    for (const TriangleMesh* b : bones)
+    {
+      const int offset = int(all.points.size());
+      all.points.insert(all.points.end(), b->points.begin(), b->points.end());
+      for (auto t : b->triangles)
+      {
+        all.triangles.push_back({ t[0] + offset, t[1] + offset, t[2] + offset });
+      }
+    }
+    if (!all.triangles.empty())
+    {
+      boneDistance = std::make_unique<TriangleMeshDistance>(all);
+    }
+  }
+  std::vector<std::uint8_t> boneStopped(n, 0);
   std::vector<Vec> bulkTarget(n, Vec::Zero()), wallTarget(n, Vec::Zero());
   std::vector<double> bulkWeight(n, 0.0);
   // How squarely a vertex faces its ray: targets weigh less as the skin turns away (a breast's
@@ -450,6 +479,24 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
             if (sn.dot(dir) > o.minimumFacing && std::abs(hit.distance - r) < o.maxMatchDistance)
             {
               bulkTarget[k] = hit.point;
+              if (boneDistance && hit.distance < r)
+              {
+                // Inwards: the skin stops where its ray first comes within boneCover of a bone,
+                // seen from the vertex (sphere tracing on the unsigned distance), and at the
+                // vertex itself when it already lies that close.
+                double s = 0;
+                for (int step = 0; step < 400 && s < r - hit.distance; ++step)
+                {
+                  const double d = boneDistance->closest(p - s * dir).distance - o.boneCover;
+                  if (d <= 0)
+                  {
+                    bulkTarget[k] = p - s * dir;
+                    boneStopped[k] = 1;
+                    break;
+                  }
+                  s += std::max(0.25, d);
+                }
+              }
               bulkWeight[k] = fade(hit.point);
               facing[k] = std::min(facingWeight(restNormals[k].dot(dir)), facingWeight(sn.dot(dir)));
             }
@@ -463,7 +510,7 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
           bool entered = false;
           for (int step = 0; step < 800 && t < r + o.maxMatchDistance; ++step)
           {
-            const double d = uterusDistance.signedDistance(origin + t * u) - wall;
+            const double d = uterusDistance.signedDistance(origin + t * u) - (wall + o.wallMargin);
             if (!entered)
             {
               if (d < 0)
@@ -516,7 +563,9 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   for (std::size_t k = 0; k < n; ++k)
   {
     report.bulkTargets += bulkWeight[k] > 0;
+    report.boneStops += bulkWeight[k] > 0 && boneStopped[k];
   }
+  report.boneCover = boneDistance ? o.boneCover : 0.0;
 
   // 3. Rounds: one solve of (L^T L + beta W) D = beta W d each; a wall target joins once its
   // vertex lies short of it (the bulk, or the smoothing, may already carry it there).
@@ -780,7 +829,8 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
       wall,
       again,
       &second,
-      [&](double f, const std::string& step) { reportProgress(progress, 0.82 + 0.12 * f, step); });
+      [&](double f, const std::string& step) { reportProgress(progress, 0.82 + 0.12 * f, step); },
+      bones);
     second.firstRounds = report.rounds;
     second.firstConverged = report.converged;
     second.secondWallTargets = second.wallTargets;

@@ -117,6 +117,11 @@ struct UterusHostingOptions
   /// own (at the target's distance), so that the skin between the vertices clears it (0: its ray
   /// alone).
   double wallSpread = 12;
+  /// mm beyond the wall at which the wall targets lie: the targets are soft (the bending energy
+  /// holds the skin a little short of them), and the wall is a minimum (the 35-week scene's skin
+  /// came to 4.77 mm of the uterus with targets at the 5 mm wall; 1 mm folded the breast of
+  /// the registration tests' TheStretchedSkinIsRelaxedAndFittedAgain, 175 degrees).
+  double wallMargin = 0.5;
   /// Rounds of tangential relaxation of the moved skin, then a second fit from it (0: off): a
   /// stretched marching-cubes sliver becomes a needle whose normal is noise (a fat layer's offset
   /// folds there); each moved vertex steps halfway to its neighbours' centroid within the tangent
@@ -131,6 +136,11 @@ struct UterusHostingOptions
   /// the crossing triangles, the radius growing by half each round (0: off).
   double untangleRadius = 20;
   int untangleRounds = 6; ///< at most this many such rounds (0 to 12)
+  /// mm of tissue the skin keeps over the bones given to hostUterus: a bulk target that would take
+  /// the skin inwards closer to a bone than this stops where its ray comes that close (the image's
+  /// trunk may be narrower than the built-in skeleton: the iliac crest went 4 mm through the flank
+  /// at 33 weeks). The skin never moves inwards into that cover; 0: off.
+  double boneCover = 5;
 
   void validate() const;
 };
@@ -167,6 +177,10 @@ struct UterusHostingReport
   std::size_t pointsRelaxed = 0;
   double largestSlide = 0;     ///< mm
   double refitLargestMove = 0; ///< mm
+  /// The bone cover kept (mm; 0 when off or without bones), and the bulk targets it stopped short
+  /// (of the fit whose figures these are).
+  double boneCover = 0;
+  std::size_t boneStops = 0;
   double untangleRadiusUsed = 0;  ///< mm, of the last round
   std::size_t pointsUntangled = 0; ///< body points whose displacement the untangling blended
   double seconds = 0;
@@ -175,7 +189,8 @@ struct UterusHostingReport
 /// Deforms `body` (closed, outward) so that it follows `bulk` (may be empty) and encloses the
 /// uterus grown by `wall` mm (only where that lies outside the body). `uterus` is the outer
 /// uterine surface (also the origin of the fixedBeyond distance). `roles`: one HostingRole per
-/// body point, or empty (all Target). Returns the deformed points, same order. Throws
+/// body point, or empty (all Target). `bones` (may be empty): meshes the skin must keep
+/// options.boneCover over where the bulk would take it inwards. Returns the deformed points, same order. Throws
 /// std::invalid_argument for bad options, roles not one per point, or no point near the uterus
 /// that may move.
 std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
@@ -185,7 +200,8 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   double wall,
   const UterusHostingOptions& options,
   UterusHostingReport* report = nullptr,
-  const ProgressCallback& progress = {});
+  const ProgressCallback& progress = {},
+  const std::vector<const TriangleMesh*>& bones = {});
 
 /// How much the uterus (grown by `wall`) is wider than the body's trunk could become: at every
 /// 10 mm level of the uterus, its left-right extent against the trunk's width there (found by

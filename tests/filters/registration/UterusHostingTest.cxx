@@ -227,6 +227,65 @@ TEST(UterusHosting, TheWallHoldsWhereTheBulkFadesAtTheBorder)
   EXPECT_EQ(selfIntersections(deformed).pairs, 0u);
 }
 
+// The image's trunk narrower than the body's skeleton (the iliac crest went 4 mm through the flank
+// at 33 weeks): the body (r 100) follows a bulk of r 90, but a bone ball (r 10 at 82 mm to the
+// front left, reaching r 92) must keep boneCover (5 mm) of skin over it. Without the bone given, the
+// skin passes into it (the check can fail); with it, the skin stops where its ray comes within 5
+// mm of the bone, and away from the bone it still follows the bulk.
+TEST(UterusHosting, TheSkinKeepsItsCoverOverTheBones)
+{
+  const TriangleMesh body = ball(Vec::Zero(), 100);
+  const TriangleMesh uterus = ball(Vec(0, -40, 0), 30, 2.0);
+  const TriangleMesh bone = ball(Vec(58, -58, 0), 10, 1.5);
+  const Box3 view{ Vec(-200, -200, -60), Vec(200, 30, 60) };
+  const TriangleMesh bulkMesh = cutBall(Vec::Zero(), 90, view);
+  // The bone is the body's skeleton, not the image's: the bulk's skin runs through it.
+  const BulkSkin bulk = extractBulkSkin({ &bulkMesh }, { &uterus });
+  ASSERT_GT(bulk.points, 100u);
+  UterusHostingOptions o;
+  o.fixedBeyond = 400;
+  o.aboveFundus = 200;
+  auto deepestBoneOut = [&](const std::vector<Vec>& moved)
+  {
+    TriangleMesh deformed = body;
+    deformed.points = moved;
+    const TriangleMeshDistance skin(deformed);
+    double worst = -1e300; // the bone's vertex nearest the skin: signed distance (inside < 0)
+    for (const auto& p : bone.points)
+    {
+      worst = std::max(worst, skin.signedDistance(p));
+    }
+    return worst;
+  };
+  UterusHostingReport without;
+  const auto free = hostUterus(body, {}, uterus, &bulk, 5, o, &without);
+  EXPECT_EQ(without.boneStops, 0u);
+  EXPECT_GT(deepestBoneOut(free), 1.0) << "the bone should stick out of a skin that follows the bulk";
+
+  UterusHostingReport report;
+  const auto moved = hostUterus(body, {}, uterus, &bulk, 5, o, &report, {}, { &bone });
+  EXPECT_GT(report.boneStops, 10u);
+  EXPECT_DOUBLE_EQ(report.boneCover, o.boneCover);
+  // Soft targets under the bending energy: within 1.5 mm of the cover.
+  EXPECT_LT(deepestBoneOut(moved), -(o.boneCover - 1.5));
+  // Away from the bone (the front, the other side) the skin is on the bulk's r 90 sphere.
+  std::vector<double> err;
+  for (std::size_t i = 0; i < moved.size(); ++i)
+  {
+    const Vec& p = body.points[i];
+    if (p.y() < -20 && std::abs(p.z()) < 30 && p.x() < 20)
+    {
+      err.push_back(std::abs(moved[i].norm() - 90));
+    }
+  }
+  ASSERT_GT(err.size(), 50u);
+  std::sort(err.begin(), err.end());
+  EXPECT_LT(err[err.size() * 95 / 100], 2.0);
+  TriangleMesh deformed = body;
+  deformed.points = moved;
+  EXPECT_EQ(selfIntersections(deformed).pairs, 0u);
+}
+
 // Head, neck and arms (HostingExcluded) never move, whatever the targets.
 TEST(UterusHosting, ExcludedPointsStay)
 {
@@ -296,6 +355,12 @@ TEST(UterusHosting, RejectsBadOptions)
   EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
   o = {};
   o.refitStayLength = 0;
+  EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
+  o = {};
+  o.boneCover = -1;
+  EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
+  o = {};
+  o.wallMargin = std::nan("");
   EXPECT_THROW(hostUterus(body, {}, uterus, nullptr, 10, o), std::invalid_argument);
   o = {};
   EXPECT_THROW(hostUterus(body, std::vector<std::uint8_t>(3, 0), uterus, nullptr, 10, o),
