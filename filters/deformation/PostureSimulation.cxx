@@ -142,6 +142,10 @@ SettleOptions PostureOptions::defaultSettle()
 
 void PostureOptions::validate() const
 {
+  if (!(boneCover >= 0) || !std::isfinite(boneCover))
+  {
+    throw std::invalid_argument("the bones' cover must be 0 or more mm");
+  }
   material.validate();
   solver.validate();
   auto positive = [](double v, const char* what)
@@ -682,6 +686,48 @@ void PostureSimulator::State::setup()
         result.fixedNodes[n] = fix;
       }
     });
+  // Skin that lies within boneCover of a bone at rest moves with the skeleton: the nodes of its
+  // cell are fixed. Free, a cell that holds the thin skin over L1's spinous process beside the
+  // soft tissue around it carried that skin inwards past the bone (standing, 39 vertices of L1 up
+  // to 1.5 mm outside the 32-week model's back).
+  if (o.boneCover > 0 && !bones.empty())
+  {
+    std::vector<int> cellOf(model.body.points.size(), -1);
+    vtkSMPTools::For(0,
+      model.body.points.size(),
+      [&](std::size_t begin, std::size_t end)
+      {
+        for (std::size_t i = begin; i < end; ++i)
+        {
+          const Vec& p = model.body.points[i];
+          for (std::size_t b = 0; b < bones.size(); ++b)
+          {
+            if (boneBoxes[b].distanceOutside(p) < o.boneCover &&
+                bones[b]->closest(p).distance < o.boneCover)
+            {
+              cellOf[i] = grid.locate(p);
+              break;
+            }
+          }
+        }
+      });
+    for (const int cell : cellOf)
+    {
+      if (cell < 0)
+      {
+        continue;
+      }
+      ++report.boneCoverSkinPoints;
+      for (const int n : grid.hexahedra[std::size_t(cell)])
+      {
+        if (!result.fixedNodes[std::size_t(n)])
+        {
+          result.fixedNodes[std::size_t(n)] = 1;
+          ++report.boneCoverNodes;
+        }
+      }
+    }
+  }
 
   // 4. The mechanics.
   // Stiffness in proportion to the matter, but at least minimumStiffnessFraction of a full cell:

@@ -64,7 +64,10 @@ struct PostureOptions
   /// mm: the skin may stay this much short of the wall thickness at the end (the penalty's give;
   /// the multipliers are raised until it holds or maxAugmentRounds)
   double contactTolerance = 1.0;
-  int maxAugmentRounds = 4;
+  int maxAugmentRounds = 12;
+  /// mm: skin that lies this close to a bone at rest (over the spinous processes, the iliac
+  /// crests) moves with the skeleton: the lattice nodes of its cells are fixed (0: off).
+  double boneCover = 5;
   /// Boundary cells' stiffness is their matter fraction, at least this much of a full cell's.
   double minimumStiffnessFraction = 0.25;
   double contactStiffness = 0; ///< mN/mm a contact point; 0: E x cell size
@@ -121,6 +124,8 @@ struct PostureReport
   DistanceStatistics skinToUterusBefore, skinToUterusAfter;
   std::string uterusTissue; ///< the tissue the distance is measured to
   std::size_t cells = 0, nodes = 0, fixedNodes = 0, boneNodes = 0;
+  /// Nodes fixed because their cell holds skin within boneCover of a bone, and those skin points.
+  std::size_t boneCoverNodes = 0, boneCoverSkinPoints = 0;
   double cellSize = 0;
   double maxDisplacement = 0;     ///< mm, of a body point
   std::size_t farPointsMoved = 0; ///< body points beyond fixedBeyond that moved (0)

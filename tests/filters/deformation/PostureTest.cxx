@@ -141,6 +141,53 @@ TEST(StandingPosture, AUnitTurnedIntoABoneIsFound)
   EXPECT_GT(after[0].points, 10u);
 }
 
+// Skin over a bone moves with the skeleton (the thin skin over L1's spinous process went inwards
+// past it in the 32-week model standing): a bone ball just under the flank (its outside 1 mm under
+// the skin) holds the skin within boneCover of it where it is, while the unit pushes the wall out;
+// without the rule that skin moves.
+TEST(StandingPosture, TheSkinOverABoneStaysWithTheSkeleton)
+{
+  WomanModel model = sphereInTrunk();
+  NamedMesh bone{ "iliac crest", gravida::testing::icosphere(8, 4) };
+  const double y = -40, z = 880;
+  const double skinX = 150 * std::sqrt(1 - (y / 100) * (y / 100)) * std::sqrt(1 - std::pow((z - 900) / 300, 2));
+  for (auto& p : bone.mesh.points)
+  {
+    p += Eigen::Vector3d(skinX - 9, y, z);
+  }
+  model.skeleton.push_back(bone);
+  const TriangleMeshDistance boneSurface(bone.mesh);
+  auto largestMoveNearTheBone = [&](const PostureResult& r, double cover, std::size_t* count)
+  {
+    double largest = 0;
+    *count = 0;
+    for (std::size_t i = 0; i < model.body.points.size(); ++i)
+    {
+      if (boneSurface.closest(model.body.points[i]).distance < cover)
+      {
+        ++*count;
+        largest = std::max(largest, (r.model.body.points[i] - model.body.points[i]).norm());
+      }
+    }
+    return largest;
+  };
+  PostureOptions o;
+  o.fixedBeyond = 250;
+  o.keepClearOfSkeleton = false;
+  const PostureResult held = simulatePosture(model, o);
+  EXPECT_TRUE(held.report.converged);
+  EXPECT_GT(held.report.boneCoverNodes, 0u);
+  std::size_t near = 0;
+  EXPECT_LT(largestMoveNearTheBone(held, o.boneCover, &near), 1e-9);
+  EXPECT_GT(near, 3u);
+  EXPECT_EQ(held.report.boneCoverSkinPoints, near);
+
+  o.boneCover = 0;
+  const PostureResult free = simulatePosture(model, o);
+  EXPECT_EQ(free.report.boneCoverNodes, 0u);
+  EXPECT_GT(largestMoveNearTheBone(free, 5, &near), 0.1) << "the set-up must move that skin";
+}
+
 TEST(StandingPosture, SupineLeavesTheModelAsItWas)
 {
   const WomanModel model = sphereInTrunk();
@@ -160,6 +207,9 @@ TEST(StandingPosture, BadModelsAndOptionsAreRefusedByName)
   EXPECT_THROW(simulatePosture(model, o), std::invalid_argument);
   o = {};
   o.material.youngModulus = 0;
+  EXPECT_THROW(simulatePosture(model, o), std::invalid_argument);
+  o = {};
+  o.boneCover = -1;
   EXPECT_THROW(simulatePosture(model, o), std::invalid_argument);
   o = {};
   o.solver.timeStep = -0.01;
