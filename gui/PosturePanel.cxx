@@ -422,7 +422,9 @@ bool PosturePanel::start(int maxSteps)
         ++steps;
         const double f = sim.stage() == PostureSimulator::Stage::Motion
                            ? 0.1 + 0.6 * sim.time() / std::max(sim.duration(), 1e-9)
-                           : 0.7 + 0.05 * std::min(6, sim.report().augmentRounds);
+                           : 0.7 + 0.3 * std::min(1.0,
+                                                 double(sim.report().augmentRounds) /
+                                                   std::max(1, options.maxAugmentRounds));
         reportProgress(
           progress, f, sim.stage() == PostureSimulator::Stage::Motion ? "motion" : "equilibrium");
         const auto now = std::chrono::steady_clock::now();

@@ -218,7 +218,7 @@ void runSimulateJob(const SimulateJob& job, std::ostream& log, const ProgressCal
     { "cell_size_mm", rep.cellSize },
     { "fixed_nodes", rep.fixedNodes },
     { "bone_nodes", rep.boneNodes },
-    { "bone_cover", { { "mm", options.boneCover }, { "nodes_fixed", rep.boneCoverNodes },
+    { "bone_cover", { { "mm", rep.boneCover }, { "nodes_fixed", rep.boneCoverNodes },
                       { "skin_points", rep.boneCoverSkinPoints } } },
     { "inverted_cells", rep.invertedCells } };
   doc["material"] = { { "young_kpa", options.material.youngModulus },

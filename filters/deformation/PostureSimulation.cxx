@@ -718,6 +718,7 @@ void PostureSimulator::State::setup()
         continue;
       }
       ++report.boneCoverSkinPoints;
+      report.boneCover = o.boneCover;
       for (const int n : grid.hexahedra[std::size_t(cell)])
       {
         if (!result.fixedNodes[std::size_t(n)])
@@ -923,7 +924,9 @@ void PostureSimulator::State::endRound()
     report.contactViolation = contact->violation();
     done = report.contactViolation <= o.contactTolerance || round + 1 >= o.maxAugmentRounds;
   }
-  reportProgress(progress, std::min(0.95, 0.75 + 0.05 * (round + 1)), "equilibrium");
+  reportProgress(progress,
+    std::min(0.95, 0.75 + 0.2 * (round + 1) / std::max(1, o.maxAugmentRounds)),
+    "equilibrium");
   if (!done)
   {
     contact->augment();

@@ -124,8 +124,10 @@ struct PostureReport
   DistanceStatistics skinToUterusBefore, skinToUterusAfter;
   std::string uterusTissue; ///< the tissue the distance is measured to
   std::size_t cells = 0, nodes = 0, fixedNodes = 0, boneNodes = 0;
-  /// Nodes fixed because their cell holds skin within boneCover of a bone, and those skin points.
+  /// Nodes fixed because their cell holds skin within boneCover of a bone, and those skin points;
+  /// the cover (mm) when the rule held any skin, else 0.
   std::size_t boneCoverNodes = 0, boneCoverSkinPoints = 0;
+  double boneCover = 0;
   double cellSize = 0;
   double maxDisplacement = 0;     ///< mm, of a body point
   std::size_t farPointsMoved = 0; ///< body points beyond fixedBeyond that moved (0)

@@ -411,17 +411,12 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   auto fade = [&](const Vec& q) { return smoothstep(followDistance(q) / o.fadeWidth); };
   // The bones the skin must cover (one surface: only the unsigned distance is used).
   std::unique_ptr<TriangleMeshDistance> boneDistance;
-  if (o.boneCover > 0)
+  if (o.boneCover > 0 && haveBulk)
   {
     TriangleMesh all;
     for (const TriangleMesh* b : bones)
     {
-      const int offset = int(all.points.size());
-      all.points.insert(all.points.end(), b->points.begin(), b->points.end());
-      for (auto t : b->triangles)
-      {
-        all.triangles.push_back({ t[0] + offset, t[1] + offset, t[2] + offset });
-      }
+      appendMesh(all, *b);
     }
     if (!all.triangles.empty())
     {
@@ -485,7 +480,7 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
                 // seen from the vertex (sphere tracing on the unsigned distance), and at the
                 // vertex itself when it already lies that close.
                 double s = 0;
-                for (int step = 0; step < 400 && s < r - hit.distance; ++step)
+                while (s < r - hit.distance) // steps of at least 0.25 mm
                 {
                   const double d = boneDistance->closest(p - s * dir).distance - o.boneCover;
                   if (d <= 0)
@@ -502,8 +497,8 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
             }
           }
         }
-        // The wall: where the ray leaves the uterus grown by `wall` (the spine may lie behind the
-        // uterus: the ray first enters it, then leaves it).
+        // The wall: where the ray leaves the uterus grown by `wall` + wallMargin (the spine may lie
+        // behind the uterus: the ray first enters it, then leaves it).
         auto exitAlong = [&](const Vec& u)
         {
           double t = 0;

@@ -119,8 +119,8 @@ struct UterusHostingOptions
   double wallSpread = 12;
   /// mm beyond the wall at which the wall targets lie: the targets are soft (the bending energy
   /// holds the skin a little short of them), and the wall is a minimum (the 35-week scene's skin
-  /// came to 4.77 mm of the uterus with targets at the 5 mm wall; 1 mm folded the breast of
-  /// the registration tests' TheStretchedSkinIsRelaxedAndFittedAgain, 175 degrees).
+  /// came to 4.77 mm of the uterus with targets at the 5 mm wall; 1 mm folded the breast of the
+  /// registration tests' TheStretchedSkinIsRelaxedAndFittedAgain, 175 degrees).
   double wallMargin = 0.5;
   /// Rounds of tangential relaxation of the moved skin, then a second fit from it (0: off): a
   /// stretched marching-cubes sliver becomes a needle whose normal is noise (a fat layer's offset
@@ -139,7 +139,8 @@ struct UterusHostingOptions
   /// mm of tissue the skin keeps over the bones given to hostUterus: a bulk target that would take
   /// the skin inwards closer to a bone than this stops where its ray comes that close (the image's
   /// trunk may be narrower than the built-in skeleton: the iliac crest went 4 mm through the flank
-  /// at 33 weeks). The skin never moves inwards into that cover; 0: off.
+  /// at 33 weeks). The bulk's targets never take the skin into that cover (the fit is soft: the
+  /// skin may end about a millimetre inside it); outwards nothing changes; 0: off.
   double boneCover = 5;
 
   void validate() const;

@@ -78,6 +78,8 @@ TEST(Hosting, ThirdTrimesterUnitMakesTheBodyFollowTheMaternalBulk)
   EXPECT_GT(d["largest_displacement_mm"].get<double>(), 80.0);
   EXPECT_EQ(d["far_points_moved"].get<int>(), 0);
   EXPECT_GT(d["bulk_skin_points"].get<int>(), 1000);
+  EXPECT_EQ(d["bone_cover"]["mm"].get<double>(), 5.0);
+  EXPECT_GE(d["bone_cover"]["bulk_targets_stopped"].get<int>(), 0);
   EXPECT_GE(d["iterations"].get<int>(), 1);
   EXPECT_TRUE(doc["checks"]["inside_body"].get<bool>());
   EXPECT_LT(d["bulk_skin_to_body_mm"]["p95"].get<double>(), 3.0);

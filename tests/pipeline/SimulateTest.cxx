@@ -74,6 +74,9 @@ TEST(Simulate, StandsAFirstTrimesterModelUp)
   EXPECT_TRUE(report["converged"].get<bool>()) << report.dump(2);
   EXPECT_LE(report["max_penetration_mm"].get<double>(), 0.5);
   EXPECT_GT(report["lattice"]["cells"].get<int>(), 1000);
+  ASSERT_TRUE(report["lattice"].contains("bone_cover")) << report["lattice"].dump();
+  EXPECT_EQ(report["lattice"]["bone_cover"]["skin_points"].get<int>() > 0,
+    report["lattice"]["bone_cover"]["mm"].get<double>() == 5.0);
   EXPECT_GT(report["cg_iterations"].get<long>(), 0);
   EXPECT_TRUE(report.contains("relative_residual"));
   // The 12-week unit lies low in the pelvis: turned the full 35 degrees its uterine wall would

@@ -150,7 +150,7 @@ TEST(StandingPosture, TheSkinOverABoneStaysWithTheSkeleton)
   WomanModel model = sphereInTrunk();
   NamedMesh bone{ "iliac crest", gravida::testing::icosphere(8, 4) };
   const double y = -40, z = 880;
-  const double skinX = 150 * std::sqrt(1 - (y / 100) * (y / 100)) * std::sqrt(1 - std::pow((z - 900) / 300, 2));
+  const double skinX = 150 * std::sqrt(1 - (y / 100) * (y / 100) - std::pow((z - 900) / 300, 2));
   for (auto& p : bone.mesh.points)
   {
     p += Eigen::Vector3d(skinX - 9, y, z);
@@ -181,6 +181,7 @@ TEST(StandingPosture, TheSkinOverABoneStaysWithTheSkeleton)
   EXPECT_LT(largestMoveNearTheBone(held, o.boneCover, &near), 1e-9);
   EXPECT_GT(near, 3u);
   EXPECT_EQ(held.report.boneCoverSkinPoints, near);
+  EXPECT_DOUBLE_EQ(held.report.boneCover, o.boneCover);
 
   o.boneCover = 0;
   const PostureResult free = simulatePosture(model, o);

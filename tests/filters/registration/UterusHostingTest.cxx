@@ -268,6 +268,7 @@ TEST(UterusHosting, TheSkinKeepsItsCoverOverTheBones)
   EXPECT_DOUBLE_EQ(report.boneCover, o.boneCover);
   // Soft targets under the bending energy: within 1.5 mm of the cover.
   EXPECT_LT(deepestBoneOut(moved), -(o.boneCover - 1.5));
+  EXPECT_GT(deepestBoneOut(moved), -(o.boneCover + 1.5)) << "the skin stops at the cover, not short of it";
   // Away from the bone (the front, the other side) the skin is on the bulk's r 90 sphere.
   std::vector<double> err;
   for (std::size_t i = 0; i < moved.size(); ++i)
