@@ -231,12 +231,16 @@ TEST(UterusHosting, TheWallHoldsWhereTheBulkFadesAtTheBorder)
 // at 33 weeks): the body (r 100) follows a bulk of r 90, but a bone ball (r 10 at 82 mm to the
 // front left, reaching r 92) must keep boneCover (5 mm) of skin over it. Without the bone given, the
 // skin passes into it (the check can fail); with it, the skin stops where its ray comes within 5
-// mm of the bone, and away from the bone it still follows the bulk.
+// mm of the bone, and away from the bone it still follows the bulk. Where the rest skin already
+// lies within the cover (a second bone 2 mm under it), it stays.
 TEST(UterusHosting, TheSkinKeepsItsCoverOverTheBones)
 {
   const TriangleMesh body = ball(Vec::Zero(), 100);
   const TriangleMesh uterus = ball(Vec(0, -40, 0), 30, 2.0);
   const TriangleMesh bone = ball(Vec(58, -58, 0), 10, 1.5);
+  // A second bone on the other side lies already within the cover at rest (its top 2 mm under the
+  // skin): the skin there stays where it is instead of following the bulk inwards.
+  const TriangleMesh shallow = ball(Vec(-92, -92, 0) / std::sqrt(2.0), 6, 1.0);
   const Box3 view{ Vec(-200, -200, -60), Vec(200, 30, 60) };
   const TriangleMesh bulkMesh = cutBall(Vec::Zero(), 90, view);
   // The bone is the body's skeleton, not the image's: the bulk's skin runs through it.
@@ -245,13 +249,13 @@ TEST(UterusHosting, TheSkinKeepsItsCoverOverTheBones)
   UterusHostingOptions o;
   o.fixedBeyond = 400;
   o.aboveFundus = 200;
-  auto deepestBoneOut = [&](const std::vector<Vec>& moved)
+  auto deepestBoneOut = [&](const std::vector<Vec>& moved, const TriangleMesh& which)
   {
     TriangleMesh deformed = body;
     deformed.points = moved;
     const TriangleMeshDistance skin(deformed);
     double worst = -1e300; // the bone's vertex nearest the skin: signed distance (inside < 0)
-    for (const auto& p : bone.points)
+    for (const auto& p : which.points)
     {
       worst = std::max(worst, skin.signedDistance(p));
     }
@@ -260,21 +264,25 @@ TEST(UterusHosting, TheSkinKeepsItsCoverOverTheBones)
   UterusHostingReport without;
   const auto free = hostUterus(body, {}, uterus, &bulk, 5, o, &without);
   EXPECT_EQ(without.boneStops, 0u);
-  EXPECT_GT(deepestBoneOut(free), 1.0) << "the bone should stick out of a skin that follows the bulk";
+  EXPECT_GT(deepestBoneOut(free, bone), 1.0) << "the bone should stick out of a skin that follows the bulk";
+  EXPECT_GT(deepestBoneOut(free, shallow), 5.0);
 
   UterusHostingReport report;
-  const auto moved = hostUterus(body, {}, uterus, &bulk, 5, o, &report, {}, { &bone });
+  const auto moved = hostUterus(body, {}, uterus, &bulk, 5, o, &report, {}, { &bone, &shallow });
   EXPECT_GT(report.boneStops, 10u);
   EXPECT_DOUBLE_EQ(report.boneCover, o.boneCover);
   // Soft targets under the bending energy: within 1.5 mm of the cover.
-  EXPECT_LT(deepestBoneOut(moved), -(o.boneCover - 1.5));
-  EXPECT_GT(deepestBoneOut(moved), -(o.boneCover + 1.5)) << "the skin stops at the cover, not short of it";
-  // Away from the bone (the front, the other side) the skin is on the bulk's r 90 sphere.
+  EXPECT_LT(deepestBoneOut(moved, bone), -(o.boneCover - 1.5));
+  EXPECT_GT(deepestBoneOut(moved, bone), -(o.boneCover + 1.5)) << "the skin stops at the cover, not short of it";
+  // Where the rest skin lies within the cover, it stays (2 mm over the bone, within the fit's give).
+  EXPECT_LT(deepestBoneOut(moved, shallow), -0.5);
+  EXPECT_GT(deepestBoneOut(moved, shallow), -3.5);
+  // Away from the bones (the front) the skin is on the bulk's r 90 sphere.
   std::vector<double> err;
   for (std::size_t i = 0; i < moved.size(); ++i)
   {
     const Vec& p = body.points[i];
-    if (p.y() < -20 && std::abs(p.z()) < 30 && p.x() < 20)
+    if (p.y() < -20 && std::abs(p.z()) < 30 && std::abs(p.x()) < 20)
     {
       err.push_back(std::abs(moved[i].norm() - 90));
     }
