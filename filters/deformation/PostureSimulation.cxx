@@ -718,7 +718,6 @@ void PostureSimulator::State::setup()
         continue;
       }
       ++report.boneCoverSkinPoints;
-      report.boneCover = o.boneCover;
       for (const int n : grid.hexahedra[std::size_t(cell)])
       {
         if (!result.fixedNodes[std::size_t(n)])
@@ -728,6 +727,7 @@ void PostureSimulator::State::setup()
         }
       }
     }
+    report.boneCover = report.boneCoverSkinPoints > 0 ? o.boneCover : 0.0;
   }
 
   // 4. The mechanics.
