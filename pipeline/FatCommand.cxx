@@ -440,6 +440,7 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   doc["tetrahedra"] = r.volume.tetrahedra.size();
   doc["nodes"] = r.volume.points.size();
   doc["steiner_points"] = r.volume.steinerPoints;
+  doc["bridged_points"] = r.volume.bridgedPoints;
   doc["min_dihedral_deg"] = r.volume.empty() ? 0.0 : r.volume.minDihedralDegrees;
   doc["max_radius_edge_ratio"] = r.volume.maxRadiusEdgeRatio;
   doc["tetgen"] = { { "radius_edge_bound", options.volume.radiusEdgeRatio },

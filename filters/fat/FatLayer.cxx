@@ -44,6 +44,16 @@ FatLayerResult buildFatLayer(const TriangleMesh& skin,
   r.noFat = sculpture.noFat();
   reportProgress(progress, 0.2, "tetrahedralising the layer (TetGen)");
   r.volume = buildFatVolume(r.inner, r.outer, options.volume);
+  // The outer skin is the layer's outer sheet (the same points, but where a no-fat line crosses
+  // the layer: its bridge, FatVolume::bridgedPoints).
+  for (std::size_t v = 0; v < r.outer.points.size(); ++v)
+  {
+    const int o = r.volume.outerNode.empty() ? -1 : r.volume.outerNode[v];
+    if (o >= 0 && o != r.volume.innerNode[v])
+    {
+      r.outer.points[v] = r.volume.points[std::size_t(o)];
+    }
+  }
   if (options.carry)
   {
     reportProgress(progress, 0.35, "moving the layer with the body");

@@ -356,9 +356,74 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
     }
     thick[i] = t > options.minThickness;
   }
+  // Where the layer would pinch. A vertex at most minThickness thick is one point of both sheets,
+  // which closes the layer on itself where the layer's border passes through the vertex once (two
+  // border edges of the layer's triangles meet there: its rim). A thin vertex inside the layer (a
+  // no-fat line across it, a no-fat point) would make the sheets touch along an edge or at a
+  // point: four triangles on an edge, two pockets of fat touching, no manifold for the checks, the
+  // voxeliser or a solver. Such a vertex keeps a bridge of fat (2 x minThickness, at least 0.05
+  // mm, along its normal), so the layer passes under the line as one thin sheet. Bridged vertices
+  // join the layer and may make their neighbours' rim pinch in turn: repeated until none does.
+  std::vector<Eigen::Vector3d> outerPoints = outer.points;
+  FatVolume out;
+  {
+    std::vector<Eigen::Vector3d> normal(n, Eigen::Vector3d::Zero());
+    for (const auto& t : inner.triangles)
+    {
+      const Eigen::Vector3d a = inner.points[std::size_t(t[0])],
+                            b = inner.points[std::size_t(t[1])],
+                            c = inner.points[std::size_t(t[2])];
+      const Eigen::Vector3d area = (b - a).cross(c - a); // twice the area, outward
+      for (int v : t)
+      {
+        normal[std::size_t(v)] += area;
+      }
+    }
+    const double bridge = std::max(2 * options.minThickness, 0.05);
+    for (int round = 0; round < 50; ++round)
+    {
+      std::map<std::pair<int, int>, int> use;
+      std::vector<char> inLayer(n, 0);
+      for (const auto& t : inner.triangles)
+      {
+        if (thick[std::size_t(t[0])] || thick[std::size_t(t[1])] || thick[std::size_t(t[2])])
+        {
+          for (int k = 0; k < 3; ++k)
+          {
+            const int a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+            ++use[{ std::min(a, b), std::max(a, b) }];
+            inLayer[std::size_t(a)] = 1;
+          }
+        }
+      }
+      std::vector<int> border(n, 0);
+      for (const auto& [edge, count] : use)
+      {
+        if (count == 1)
+        {
+          ++border[std::size_t(edge.first)];
+          ++border[std::size_t(edge.second)];
+        }
+      }
+      std::size_t bridged = 0;
+      for (std::size_t v = 0; v < n; ++v)
+      {
+        if (inLayer[v] && !thick[v] && border[v] != 2 && normal[v].norm() > 0)
+        {
+          thick[v] = 1;
+          outerPoints[v] = inner.points[v] + bridge * normal[v].normalized();
+          ++bridged;
+        }
+      }
+      out.bridgedPoints += bridged;
+      if (bridged == 0)
+      {
+        break;
+      }
+    }
+  }
   // The layer's triangles and nodes: inner node for every vertex of a layer triangle, an outer
   // node for the thick ones.
-  FatVolume out;
   out.innerNode.assign(n, -1);
   out.outerNode.assign(n, -1);
   std::vector<std::array<int, 3>> layer;
@@ -392,7 +457,7 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
       if (thick[v])
       {
         out.outerNode[v] = int(out.points.size());
-        out.points.push_back(outer.points[v]);
+        out.points.push_back(outerPoints[v]);
         out.surface.push_back(2);
       }
       else
@@ -510,7 +575,7 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
   // over the layer must not cross one another more than the original skin's do.
   {
     TriangleMesh sheetOuter, sheetInner;
-    sheetOuter.points = outer.points;
+    sheetOuter.points = outerPoints;
     sheetInner.points = inner.points;
     sheetOuter.triangles = sheetInner.triangles = layer;
     const SelfIntersectionReport o = selfIntersections(sheetOuter);

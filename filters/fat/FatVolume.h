@@ -6,7 +6,10 @@
 // The closed surface: every skin triangle with at least one vertex thicker than `minThickness`
 // (|outer - inner| per vertex) appears twice, once on the inner points and once on the outer; a
 // vertex at most `minThickness` thick is one point shared by both (skin and fat meet there: the
-// rim of a pocket, a no-fat mark), so the two sheets close on each other without walls. Where an
+// rim of a pocket, a no-fat mark), so the two sheets close on each other without walls. Only on
+// the layer's rim, though: a thin vertex inside it (a no-fat line across the layer) would pinch
+// the layer into pockets touching along an edge (not a manifold), and gets a thin bridge of fat
+// instead (FatVolume::bridgedPoints). Where an
 // open skin's own border crosses the layer, a wall joins the sheets. TetGen meshes it with the
 // boundary kept as given (-Y: no Steiner points on either surface, so the layer conforms to the
 // body node for node) and its quality refinement inside (-q radius-edge / dihedral bounds).
@@ -55,6 +58,10 @@ struct FatVolume
   /// only, 0 inside (a Steiner point of the refinement).
   std::vector<std::uint8_t> surface;
   std::size_t steinerPoints = 0;
+  /// Skin vertices at most minThickness thick inside the layer (not on its rim: a no-fat line or
+  /// point across it) given a bridge of 2 x minThickness (at least 0.05 mm) so that the layer does
+  /// not pinch; their outer node lies that far out along the skin's normal.
+  std::size_t bridgedPoints = 0;
   double tetrahedraVolume = 0; ///< mm^3
   double enclosedVolume = 0;   ///< mm^3, of the closed surface given to TetGen
   double minDihedralDegrees = 0;

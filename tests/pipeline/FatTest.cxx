@@ -88,8 +88,10 @@ TEST(FatCli, SupineLayerKeepsTheLayoutAndHoldsItsVolume)
   EXPECT_NEAR(ml, prisms / 1000, 0.05 * ml);
   EXPECT_NEAR(report["tetrahedra_volume_ml"].get<double>(), ml, 0.01 * ml);
   EXPECT_GT(report["min_dihedral_deg"].get<double>(), 0.0);
+  EXPECT_GT(report["bridged_points"].get<int>(), 0); // the linea alba crosses the strokes
   // The two lower-belly strokes (x = -20 and +20, radius 40) reach the midline, where the
-  // default linea alba holds the skin: no fat on its row of vertices, fat on the next rows.
+  // default linea alba holds the skin: no fat on its row of vertices but the 0.1 mm bridge that
+  // keeps the layer one sheet under the line (FatVolume::bridgedPoints), fat on the next rows.
   int midline = 0, beside = 0;
   for (std::size_t v = 0; v < body.points.size(); ++v)
   {
@@ -99,7 +101,7 @@ TEST(FatCli, SupineLayerKeepsTheLayoutAndHoldsItsVolume)
       const double t = (outer.points[v] - p).norm();
       if (std::abs(p.x()) < 2) // the built-in body's vertices lie every 4 mm: one row
       {
-        EXPECT_EQ(t, 0.0) << p.transpose();
+        EXPECT_LE(t, 0.1 + 1e-6) << p.transpose();
         ++midline;
       }
       else if (std::abs(p.x()) > 3 && std::abs(p.x()) < 8)

@@ -213,3 +213,126 @@ TEST(FatVolume, ASculptedSkinThatFoldsIsRefusedWithAReason)
     EXPECT_NE(std::string(e.what()).find("folds over itself"), std::string::npos) << e.what();
   }
 }
+
+TEST(FatVolume, ANoFatLineAcrossTheLayerLeavesABridgeNotAPinch)
+{
+  // A bump of fat 10 mm high on a sphere's front, and a no-fat line across its middle: a path of
+  // the mesh's vertices and edges from below the bump to above it, near the plane x = 0, keeps no
+  // fat. The triangles on both sides of the line's edges are thick, and sharing the line's points
+  // between the sheets would put four triangles on those edges (two pockets touching along it).
+  const TriangleMesh skin = icosphere(100.0, 5);
+  TriangleMesh sculpted = skin;
+  const Eigen::Vector3d centre(0, -100, 0);
+  std::vector<std::set<int>> neighbours(skin.points.size());
+  for (const auto& t : skin.triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      neighbours[std::size_t(t[std::size_t(k)])].insert(t[std::size_t((k + 1) % 3)]);
+      neighbours[std::size_t(t[std::size_t((k + 1) % 3)])].insert(t[std::size_t(k)]);
+    }
+  }
+  auto nearest = [&](const Eigen::Vector3d& q)
+  {
+    int best = 0;
+    for (std::size_t v = 0; v < skin.points.size(); ++v)
+    {
+      if ((skin.points[v] - q).norm() < (skin.points[std::size_t(best)] - q).norm())
+      {
+        best = int(v);
+      }
+    }
+    return best;
+  };
+  std::vector<char> line(skin.points.size(), 0);
+  const Eigen::Vector3d end = Eigen::Vector3d(0, -95, 50).normalized() * 100;
+  for (int at = nearest(Eigen::Vector3d(0, -95, -50).normalized() * 100), steps = 0;
+       steps < 100 && !line[std::size_t(at)]; ++steps)
+  {
+    line[std::size_t(at)] = 1;
+    // The neighbour nearest the plane among those that come nearer the end.
+    const double here = (skin.points[std::size_t(at)] - end).norm();
+    int next = at;
+    for (int n : neighbours[std::size_t(at)])
+    {
+      const Eigen::Vector3d& q = skin.points[std::size_t(n)];
+      if ((q - end).norm() < here - 0.5 &&
+          (next == at || std::abs(q.x()) < std::abs(skin.points[std::size_t(next)].x())))
+      {
+        next = n;
+      }
+    }
+    at = next;
+  }
+  for (std::size_t v = 0; v < skin.points.size(); ++v)
+  {
+    const Eigen::Vector3d& p = skin.points[v];
+    const double d = (p - centre).norm() / 40.0;
+    const double t = d < 1 ? 10.0 * (1 - d * d) : 0.0;
+    sculpted.points[v] = line[v] ? p : Eigen::Vector3d(p * (1 + t / 100.0));
+  }
+  auto thick = [&](int v) { return (sculpted.points[std::size_t(v)] - skin.points[std::size_t(v)]).norm() > 0.05; };
+  std::map<std::pair<int, int>, int> pinchUse;
+  for (const auto& t : skin.triangles)
+  {
+    if (!(thick(t[0]) || thick(t[1]) || thick(t[2])))
+    {
+      continue;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      const int a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+      if (!thick(a) && !thick(b))
+      {
+        ++pinchUse[{ std::min(a, b), std::max(a, b) }];
+      }
+    }
+  }
+  std::size_t pinchEdges = 0;
+  for (const auto& [e, n] : pinchUse)
+  {
+    pinchEdges += n == 2;
+  }
+  ASSERT_GT(pinchEdges, 5u) << "the line should run inside the layer, one vertex wide ("
+                            << std::count(line.begin(), line.end(), 1) << " line vertices, "
+                            << pinchUse.size() << " thin edges in the layer)";
+
+  const FatVolume v = buildFatVolume(skin, sculpted);
+  ASSERT_FALSE(v.empty());
+  EXPECT_GT(v.bridgedPoints, 5u);
+  // The layer's surface is a closed 2-manifold: every edge of its boundary faces on exactly two.
+  std::map<std::pair<int, int>, int> edgeUse;
+  for (const auto& f : boundaryFaces(v))
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
+      ++edgeUse[{ std::min(a, b), std::max(a, b) }];
+    }
+  }
+  std::size_t notTwo = 0;
+  for (const auto& [e, n] : edgeUse)
+  {
+    notTwo += n != 2;
+  }
+  EXPECT_EQ(notTwo, 0u);
+  // Each line vertex inside the layer carries its bridge: 0.1 mm (2 x minThickness) out along the
+  // sphere's normal; the line's vertices on the layer's rim stay shared.
+  std::size_t bridged = 0;
+  for (std::size_t i = 0; i < skin.points.size(); ++i)
+  {
+    if (!line[i] || v.innerNode[i] < 0 || v.outerNode[i] == v.innerNode[i])
+    {
+      continue;
+    }
+    ++bridged;
+    const Eigen::Vector3d offset =
+      v.points[std::size_t(v.outerNode[i])] - v.points[std::size_t(v.innerNode[i])];
+    EXPECT_NEAR(offset.norm(), 0.1, 1e-3);
+    EXPECT_GT(offset.normalized().dot(skin.points[i].normalized()), 0.99);
+  }
+  EXPECT_EQ(bridged, v.bridgedPoints);
+  // The bridge holds next to nothing: the tetrahedra hold the volume between the skins.
+  const double between = volumeBetweenSkins(skin, sculpted);
+  EXPECT_NEAR(v.tetrahedraVolume, between, 0.01 * between);
+}
