@@ -10,7 +10,8 @@
 # that model as a 2 mm voxel model with tissue properties at 64 MHz for FDTD codes (NIfTI,
 # MetaImage, gprMax: out/demo/voxels-12wa/, picture voxels-12wa-sagittal.png); and the seeds'
 # 13-week model from its scene file (examples/models/13wa-us.json), standing with fat, by
-# `gravida build`, with its validation report (out/demo/model-13wa/report.html).
+# `gravida build`, with its validation report (out/demo/model-13wa/report.html); and the seeds'
+# 32-week model the same way (out/demo/model-32wa/): a third-trimester pregnant woman.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -45,5 +46,12 @@ for plane in sagittal coronal; do cp "$out/voxels-12wa/$plane.png" "$out/voxels-
 # (out/demo/model-13wa/, report.html; docs/scene.md).
 xvfb-run -a -s "-screen 0 1280x1024x24" "$g" build "$root/examples/models/13wa-us.json" \
   --set posture.name=standing --set fat.strokes=../fat/belly.strokes.json -o "$out/model-13wa"
+# A third-trimester pregnant woman from one scene file: the seeds' 32-week model (the MRI phantom
+# reconstructed, the built-in body deformed to host its uterus, stood up, the fat layer, the voxel
+# model; out/demo/model-32wa/, report.html; pictures out/demo/model-32wa-*.png; about 3 minutes).
+xvfb-run -a -s "-screen 0 1280x1024x24" "$g" build "$root/examples/models/32wa-mri-cephalic.json" \
+  --set posture.name=standing --set fat.strokes=../fat/belly.strokes.json -o "$out/model-32wa"
+for s in embed simulate fat; do cp "$out/model-32wa/$s/$s.png" "$out/model-32wa-$s.png"; done
+cp "$out/model-32wa/voxelize/sagittal.png" "$out/model-32wa-voxels-sagittal.png"
 "$g" info "$out/mri-32wa/labels.nii.gz"
 echo "demo: wrote $out"

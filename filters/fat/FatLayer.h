@@ -34,7 +34,9 @@ struct FatLayerOptions
 struct FatLayerResult
 {
   TriangleMesh inner; ///< the original skin
-  TriangleMesh outer; ///< the sculpted skin (settled when asked): the same points moved
+  /// the sculpted skin (settled when asked): the same points moved, with the layer's bridges
+  /// under no-fat lines across it (FatVolume::bridged)
+  TriangleMesh outer;
   std::vector<double> thickness;  ///< per skin vertex, |outer - inner| (mm)
   std::vector<std::uint8_t> noFat; ///< per skin vertex
   FatVolume volume;                ///< the tetrahedra at rest (the sculpted shape)

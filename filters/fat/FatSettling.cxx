@@ -123,6 +123,15 @@ FatSettleResult settleFatLayer(const FatVolume& layer,
       system.fixNode(std::size_t(layer.outerNode[v]));
     }
   }
+  // A bridge under a thin vertex inside the layer holds like the skin it lies on (whether or not
+  // a no-fat mark made it thin): a free node 0.1 mm over the skin would turn its tetrahedra over.
+  for (std::size_t v = 0; v < layer.bridged.size(); ++v)
+  {
+    if (layer.bridged[v] && layer.outerNode[v] >= 0)
+    {
+      system.fixNode(std::size_t(layer.outerNode[v]));
+    }
+  }
   r.fixedNodes = system.fixedCount();
   r.centroidBefore = layerCentroid(layer.points, layer.tetrahedra);
   reportProgress(progress, 0.1, "settling the fat layer under gravity");

@@ -361,11 +361,14 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
   // border edges of the layer's triangles meet there: its rim). A thin vertex inside the layer (a
   // no-fat line across it, a no-fat point) would make the sheets touch along an edge or at a
   // point: four triangles on an edge, two pockets of fat touching, no manifold for the checks, the
-  // voxeliser or a solver. Such a vertex keeps a bridge of fat (2 x minThickness, at least 0.05
-  // mm, along its normal), so the layer passes under the line as one thin sheet. Bridged vertices
-  // join the layer and may make their neighbours' rim pinch in turn: repeated until none does.
+  // voxeliser or a solver. So are both ends of a thin edge that two layer triangles share (a line
+  // two rows long between pockets, where each end may still count two border edges). Such a
+  // vertex keeps a bridge of fat (BridgeThickness along its normal), so the layer passes under the
+  // line as one thin sheet. Bridged vertices join the layer and may make their neighbours' rim
+  // pinch in turn: repeated until none does (the thick vertices only grow: at most n rounds).
   std::vector<Eigen::Vector3d> outerPoints = outer.points;
   FatVolume out;
+  out.bridged.assign(n, 0);
   {
     std::vector<Eigen::Vector3d> normal(n, Eigen::Vector3d::Zero());
     for (const auto& t : inner.triangles)
@@ -379,8 +382,7 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
         normal[std::size_t(v)] += area;
       }
     }
-    const double bridge = std::max(2 * options.minThickness, 0.05);
-    for (int round = 0; round < 50; ++round)
+    for (std::size_t round = 0; round <= n; ++round)
     {
       std::map<std::pair<int, int>, int> use;
       std::vector<char> inLayer(n, 0);
@@ -397,21 +399,34 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
         }
       }
       std::vector<int> border(n, 0);
+      std::vector<char> pinch(n, 0);
       for (const auto& [edge, count] : use)
       {
+        const auto a = std::size_t(edge.first), b = std::size_t(edge.second);
         if (count == 1)
         {
-          ++border[std::size_t(edge.first)];
-          ++border[std::size_t(edge.second)];
+          ++border[a];
+          ++border[b];
+        }
+        else if (count == 2 && !thick[a] && !thick[b])
+        {
+          pinch[a] = pinch[b] = 1;
         }
       }
       std::size_t bridged = 0;
       for (std::size_t v = 0; v < n; ++v)
       {
-        if (inLayer[v] && !thick[v] && border[v] != 2 && normal[v].norm() > 0)
+        if (inLayer[v] && !thick[v] && (border[v] != 2 || pinch[v]))
         {
+          if (!(normal[v].norm() > 0))
+          {
+            throw FatVolumeError("fat volume: skin point " + std::to_string(v) +
+                                 " lies inside the layer with no fat and its triangles have no "
+                                 "area: no bridge can be laid under it");
+          }
           thick[v] = 1;
-          outerPoints[v] = inner.points[v] + bridge * normal[v].normalized();
+          outerPoints[v] = inner.points[v] + BridgeThickness * normal[v].normalized();
+          out.bridged[v] = 1;
           ++bridged;
         }
       }
@@ -595,7 +610,7 @@ FatVolume buildFatVolume(const TriangleMesh& inner,
                            " (a stroke too deep for the skin's curvature there, or a skin "
                            "irregular there: smooth it); use a smaller depth or a larger radius");
     }
-    // The closed surface TetGen is given (a manifold unless no-fat marks pinch it): the sculpted
+    // The closed surface TetGen is given (a manifold: no-fat marks are bridged): the sculpted
     // sheet must not pass through the skin under it.
     TriangleMesh closed;
     closed.points = out.points;

@@ -31,9 +31,14 @@
 namespace gravida
 {
 
+/// mm of fat under a no-fat vertex inside the layer (FatVolume::bridged): a tenth of a
+/// millimetre, so that the layer's surface is a manifold where a no-fat line crosses it.
+constexpr double BridgeThickness = 0.1;
+
 struct FatVolumeOptions
 {
-  /// mm: a vertex at most this thick is where skin and fat meet (one point for both surfaces).
+  /// mm: a vertex at most this thick is where skin and fat meet (one point for both surfaces on
+  /// the layer's rim; a bridge inside it).
   double minThickness = 0.05;
   /// TetGen -q, the quality refinement (Steiner points inside the layer); false: none.
   bool refine = true;
@@ -52,15 +57,18 @@ struct FatVolume
   std::vector<Eigen::Vector3d> points;
   std::vector<std::array<int, 4>> tetrahedra; ///< positively oriented
   /// Per skin vertex: the node of its inner point and of its outer point (the same node where the
-  /// vertex is at most minThickness thick), -1 when the vertex is not in the layer.
+  /// vertex is at most minThickness thick on the layer's rim), -1 when the vertex is not in the
+  /// layer.
   std::vector<int> innerNode, outerNode;
   /// Per node: 1 on the inner surface (the skin: attached to the body), 2 on the outer surface
   /// only, 0 inside (a Steiner point of the refinement).
   std::vector<std::uint8_t> surface;
   std::size_t steinerPoints = 0;
   /// Skin vertices at most minThickness thick inside the layer (not on its rim: a no-fat line or
-  /// point across it) given a bridge of 2 x minThickness (at least 0.05 mm) so that the layer does
-  /// not pinch; their outer node lies that far out along the skin's normal.
+  /// point across it) given a bridge of BridgeThickness so that the layer does not pinch; their
+  /// outer node lies that far out along the skin's normal. Per skin vertex (1: bridged), and how
+  /// many.
+  std::vector<std::uint8_t> bridged;
   std::size_t bridgedPoints = 0;
   double tetrahedraVolume = 0; ///< mm^3
   double enclosedVolume = 0;   ///< mm^3, of the closed surface given to TetGen

@@ -7,8 +7,8 @@
 //
 //   gravida_embed_benchmark [--ga WEEKS] [--repeat N] [--bound SECONDS]
 //
-// Defaults: 32 weeks, 1 repeat (the best of N is quoted), 60 s. No picture is rendered (no
-// display needed).
+// Defaults: 32 weeks, 1 repeat (the best of N is quoted), 60 s. An untimed rigid embed runs
+// first (the phantom read cold). No picture is rendered (no display needed).
 #include "EmbedCommand.h"
 #include "PhantomCommand.h"
 
@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
 
@@ -31,27 +32,34 @@ int main(int argc, char** argv)
   double ga = 32;
   int repeat = 1;
   double bound = 60;
-  for (int i = 1; i < argc; ++i)
+  try
   {
-    const std::string a = argv[i];
-    if (a == "--ga" && i + 1 < argc)
+    for (int i = 1; i < argc; ++i)
     {
-      ga = std::stod(argv[++i]);
+      const std::string a = argv[i];
+      if (a == "--ga" && i + 1 < argc)
+      {
+        ga = std::stod(argv[++i]);
+      }
+      else if (a == "--repeat" && i + 1 < argc)
+      {
+        repeat = std::max(1, std::stoi(argv[++i]));
+      }
+      else if (a == "--bound" && i + 1 < argc)
+      {
+        bound = std::stod(argv[++i]);
+      }
+      else
+      {
+        throw std::invalid_argument(a);
+      }
     }
-    else if (a == "--repeat" && i + 1 < argc)
-    {
-      repeat = std::max(1, std::stoi(argv[++i]));
-    }
-    else if (a == "--bound" && i + 1 < argc)
-    {
-      bound = std::stod(argv[++i]);
-    }
-    else
-    {
-      std::fprintf(stderr,
-        "usage: gravida_embed_benchmark [--ga WEEKS] [--repeat N] [--bound SECONDS]\n");
-      return 1;
-    }
+  }
+  catch (const std::exception&)
+  {
+    std::fprintf(stderr,
+      "usage: gravida_embed_benchmark [--ga WEEKS] [--repeat N] [--bound SECONDS]\n");
+    return 1;
   }
   const fs::path dir =
     fs::temp_directory_path() / ("gravida-embed-benchmark-" + std::to_string(::getpid()));
@@ -99,8 +107,22 @@ int main(int argc, char** argv)
       }
       return best;
     };
+    // One untimed embed first: the first run reads the phantom and loads the libraries cold.
+    {
+      EmbedJob warm;
+      warm.ufuFolder = dir / "phantom";
+      warm.render = false;
+      warm.deform = HostingMode::Never;
+      warm.outputFolder = dir / "warm-up";
+      std::ostringstream log;
+      runEmbedJob(warm, log);
+    }
     const Run rigid = embed(HostingMode::Never);
     const Run hosted = embed(HostingMode::Auto);
+    if (hosted.mode == "none")
+    {
+      std::printf("warning: the unit fits without deforming the body: the two runs are alike\n");
+    }
     std::printf("MRI phantom, %.1f weeks; best of %d; no picture\n", ga, repeat);
     std::printf("%-32s %9s %14s\n", "embed", "seconds", "deformation s");
     std::printf("%-32s %9.1f %14.1f\n", "rigid (--deform never)", rigid.seconds, rigid.deformation);

@@ -101,7 +101,7 @@ TEST(FatCli, SupineLayerKeepsTheLayoutAndHoldsItsVolume)
       const double t = (outer.points[v] - p).norm();
       if (std::abs(p.x()) < 2) // the built-in body's vertices lie every 4 mm: one row
       {
-        EXPECT_LE(t, 0.1 + 1e-6) << p.transpose();
+        EXPECT_TRUE(t == 0.0 || std::abs(t - 0.1) < 1e-6) << p.transpose() << ": " << t;
         ++midline;
       }
       else if (std::abs(p.x()) > 3 && std::abs(p.x()) < 8)

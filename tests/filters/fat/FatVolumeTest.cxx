@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 #include <set>
 
 using namespace gravida;
@@ -332,7 +333,64 @@ TEST(FatVolume, ANoFatLineAcrossTheLayerLeavesABridgeNotAPinch)
     EXPECT_GT(offset.normalized().dot(skin.points[i].normalized()), 0.99);
   }
   EXPECT_EQ(bridged, v.bridgedPoints);
+  std::size_t rim = 0;
+  for (std::size_t i = 0; i < skin.points.size(); ++i)
+  {
+    EXPECT_EQ(v.bridged[i] != 0, line[i] && v.innerNode[i] >= 0 && v.outerNode[i] != v.innerNode[i]);
+    rim += line[i] && v.innerNode[i] >= 0 && v.outerNode[i] == v.innerNode[i];
+  }
+  EXPECT_GT(rim, 0u) << "where the line meets the layer's rim its points stay shared";
   // The bridge holds next to nothing: the tetrahedra hold the volume between the skins.
   const double between = volumeBetweenSkins(skin, sculpted);
   EXPECT_NEAR(v.tetrahedraVolume, between, 0.01 * between);
+}
+
+TEST(FatVolume, PocketsMeetingAcrossANoFatLineNeverPinch)
+{
+  // Flat skin, a no-fat line along x = 0, and on either side a short run of thick vertices next
+  // to it, of random lengths and places: pockets that reach the line from both sides, sometimes
+  // through a single vertex or over two rows only, where the ends of a thin edge may each still
+  // count two border edges. Whatever the pockets, the layer's surface is a closed 2-manifold.
+  const TriangleMesh skin = flatSkin(12, 2);
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> row(-4, 4), length(0, 3), column(1, 2);
+  std::uniform_real_distribution<double> depth(1.0, 3.0);
+  std::size_t bridged = 0;
+  for (int trial = 0; trial < 60; ++trial)
+  {
+    TriangleMesh sculpted = skin;
+    for (const int side : { -1, 1 })
+    {
+      const int y0 = row(random), y1 = y0 + length(random), columns = column(random);
+      for (std::size_t v = 0; v < skin.points.size(); ++v)
+      {
+        const Eigen::Vector3d& p = skin.points[v];
+        const int i = int(std::lround(p.x() / 2)), j = int(std::lround(p.y() / 2));
+        if (i * side >= 1 && i * side <= columns && j >= y0 && j <= y1)
+        {
+          sculpted.points[v].z() = depth(random);
+        }
+      }
+    }
+    const FatVolume v = buildFatVolume(skin, sculpted);
+    ASSERT_FALSE(v.empty()) << "trial " << trial;
+    std::map<std::pair<int, int>, int> edgeUse;
+    for (const auto& f : boundaryFaces(v))
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        const int a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
+        ++edgeUse[{ std::min(a, b), std::max(a, b) }];
+      }
+    }
+    std::size_t notTwo = 0;
+    for (const auto& [e, n] : edgeUse)
+    {
+      notTwo += n != 2;
+    }
+    EXPECT_EQ(notTwo, 0u) << "trial " << trial;
+    EXPECT_NEAR(v.tetrahedraVolume, v.enclosedVolume, 1e-6 * v.enclosedVolume) << "trial " << trial;
+    bridged += v.bridgedPoints;
+  }
+  EXPECT_GT(bridged, 0u);
 }
