@@ -51,6 +51,27 @@ std::vector<std::array<int, 3>> boundaryFaces(const FatVolume& v)
   return faces;
 }
 
+// Edges of the tetrahedra's boundary faces that are not on exactly two of them (0: the layer's
+// surface is a closed 2-manifold).
+std::size_t edgesNotOnTwoFaces(const FatVolume& v)
+{
+  std::map<std::pair<int, int>, int> edgeUse;
+  for (const auto& f : boundaryFaces(v))
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
+      ++edgeUse[{ std::min(a, b), std::max(a, b) }];
+    }
+  }
+  std::size_t notTwo = 0;
+  for (const auto& [e, n] : edgeUse)
+  {
+    notTwo += n != 2;
+  }
+  return notTwo;
+}
+
 // The layer's surface triangles as the skins give them, in node numbers (sorted), without the
 // degenerate ones.
 std::set<std::array<int, 3>> skinFaces(const TriangleMesh& skin, const FatVolume& v)
@@ -302,22 +323,8 @@ TEST(FatVolume, ANoFatLineAcrossTheLayerLeavesABridgeNotAPinch)
   ASSERT_FALSE(v.empty());
   EXPECT_GT(v.bridgedPoints, 5u);
   // The layer's surface is a closed 2-manifold: every edge of its boundary faces on exactly two.
-  std::map<std::pair<int, int>, int> edgeUse;
-  for (const auto& f : boundaryFaces(v))
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      const int a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
-      ++edgeUse[{ std::min(a, b), std::max(a, b) }];
-    }
-  }
-  std::size_t notTwo = 0;
-  for (const auto& [e, n] : edgeUse)
-  {
-    notTwo += n != 2;
-  }
-  EXPECT_EQ(notTwo, 0u);
-  // Each line vertex inside the layer carries its bridge: 0.1 mm (2 x minThickness) out along the
+  EXPECT_EQ(edgesNotOnTwoFaces(v), 0u);
+  // Each line vertex inside the layer carries its bridge: 0.1 mm (BridgeThickness) out along the
   // sphere's normal; the line's vertices on the layer's rim stay shared.
   std::size_t bridged = 0;
   for (std::size_t i = 0; i < skin.points.size(); ++i)
@@ -374,21 +381,7 @@ TEST(FatVolume, PocketsMeetingAcrossANoFatLineNeverPinch)
     }
     const FatVolume v = buildFatVolume(skin, sculpted);
     ASSERT_FALSE(v.empty()) << "trial " << trial;
-    std::map<std::pair<int, int>, int> edgeUse;
-    for (const auto& f : boundaryFaces(v))
-    {
-      for (int k = 0; k < 3; ++k)
-      {
-        const int a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
-        ++edgeUse[{ std::min(a, b), std::max(a, b) }];
-      }
-    }
-    std::size_t notTwo = 0;
-    for (const auto& [e, n] : edgeUse)
-    {
-      notTwo += n != 2;
-    }
-    EXPECT_EQ(notTwo, 0u) << "trial " << trial;
+    EXPECT_EQ(edgesNotOnTwoFaces(v), 0u) << "trial " << trial;
     EXPECT_NEAR(v.tetrahedraVolume, v.enclosedVolume, 1e-6 * v.enclosedVolume) << "trial " << trial;
     bridged += v.bridgedPoints;
   }
