@@ -286,7 +286,15 @@ void runFatJob(const FatJob& job, std::ostream& log, const ProgressCallback& pro
   }
   catch (const FatStrokeError& e)
   {
-    throw IOError(job.strokes, e.what());
+    std::string what = e.what();
+    if (!job.strokesOnRestBody && what.find("from the skin") != std::string::npos)
+    {
+      // The usual cause: strokes drawn on the built-in body at rest (as examples/fat/ holds them,
+      // and as scene files take them by default) given to a deformed or stood-up model.
+      what += " (strokes drawn on the built-in body at rest are carried onto a deformed or "
+              "stood-up model with --strokes-on-rest-body)";
+    }
+    throw IOError(job.strokes, what);
   }
   catch (const FatSkinError& e)
   {

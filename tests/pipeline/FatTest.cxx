@@ -180,6 +180,8 @@ TEST(FatCli, BadInputIsRefusedWithNothingWritten)
     { "--strokes " + (dir / "broken.json").string(), "broken.json" },
     { "--strokes " + (dir / "negative.json").string(), "radius_mm" },
     { "--strokes " + (dir / "far.json").string(), "strokes[0].points[0]" },
+    // ... and says what usually puts a stroke off the skin: strokes drawn on the body at rest.
+    { "--strokes " + (dir / "far.json").string(), "--strokes-on-rest-body" },
     { "--strokes " + strokes + " --no-fat " + (dir / "marks.json").string(), "marks.json" },
     { "--strokes " + strokes + " --poisson 0.5", "oisson" },
   };
