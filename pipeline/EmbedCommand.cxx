@@ -333,6 +333,8 @@ void runEmbedJob(const EmbedJob& job, std::ostream& log, const ProgressCallback&
     deformation["wall_targets"] = hl.wallTargets;
     deformation["bone_cover"] = { { "mm", hl.boneCover },
       { "bulk_targets_stopped", hl.boneStops } };
+    deformation["chest"] = { { "below_fundus_mm", options.deformation.chestBelowFundus },
+      { "inward_targets_dropped", hl.chestTargetsDropped } };
     if (hl.bulkTargets > 0)
     {
       deformation["bulk_skin_to_body_mm"] = { { "mean", hl.fitMean },

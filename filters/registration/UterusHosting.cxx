@@ -222,6 +222,10 @@ void UterusHostingOptions::validate() const
   {
     throw std::invalid_argument("the bones' cover must be 0 or more mm");
   }
+  if (!(chestBelowFundus >= 0) || !std::isfinite(chestBelowFundus))
+  {
+    throw std::invalid_argument("the chest's level below the fundus must be 0 or more mm");
+  }
   if (!(wallMargin >= 0) || !std::isfinite(wallMargin))
   {
     throw std::invalid_argument("the wall's margin must be 0 or more mm");
@@ -432,6 +436,7 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   auto facingWeight = [&](double c)
   { return smoothstep((c - o.minimumFacing) / (1.0 - o.minimumFacing)); };
   std::vector<std::uint8_t> hasWallTarget(n, 0);
+  std::vector<std::uint8_t> chestDropped(n, 0);
   vtkSMPTools::For(0,
     vtkIdType(n),
     [&](vtkIdType b, vtkIdType e)
@@ -471,7 +476,14 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
             const Vec sn = (skinNormals[std::size_t(t[0])] + skinNormals[std::size_t(t[1])] +
                              skinNormals[std::size_t(t[2])])
                              .normalized();
-            if (sn.dot(dir) > o.minimumFacing && std::abs(hit.distance - r) < o.maxMatchDistance)
+            const bool chestInwards = o.chestBelowFundus > 0 && hit.distance < r &&
+                                      p.z() > uterusTop - o.chestBelowFundus;
+            if (sn.dot(dir) > o.minimumFacing && std::abs(hit.distance - r) < o.maxMatchDistance &&
+                chestInwards)
+            {
+              chestDropped[k] = 1;
+            }
+            else if (sn.dot(dir) > o.minimumFacing && std::abs(hit.distance - r) < o.maxMatchDistance)
             {
               bulkTarget[k] = hit.point;
               if (boneDistance && hit.distance < r)
@@ -559,6 +571,7 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
   {
     report.bulkTargets += bulkWeight[k] > 0;
     report.boneStops += bulkWeight[k] > 0 && boneStopped[k];
+    report.chestTargetsDropped += chestDropped[k];
   }
   report.boneCover = boneDistance ? o.boneCover : 0.0;
 
@@ -944,6 +957,13 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
         for (vtkIdType i = b; i < e; ++i)
         {
           const Vec& q = bulk->skin.points[std::size_t(i)];
+          // The chest is not pulled onto the bulk (chestBelowFundus): its bulk skin inside the
+          // body is not followed, by design.
+          if (o.chestBelowFundus > 0 && q.z() > uterusTop - o.chestBelowFundus &&
+              bd.signedDistance(q) < 0)
+          {
+            continue;
+          }
           if (followDistance(q) >= o.fadeWidth)
           {
             // Over the trunk: the bulk beside the thighs (which have no targets) is not followed.

@@ -106,6 +106,12 @@ struct UterusHostingOptions
   double minimumFacing = 0.3;
   /// mm above the fundus up to which the body follows the bulk (then fades over fadeWidth).
   double aboveFundus = 20;
+  /// mm below the fundus from which up a bulk target never takes the skin inwards (0: off): there
+  /// the image's trunk is the lower chest, whose breasts a segmentation made for the uterus rarely
+  /// holds (the phantom's maternal tissue has none), and pulling the skin onto it flattened the
+  /// breasts (the seeds' 32-week model: the breast's apex 54 mm down and 51 mm inwards). Targets
+  /// that push the skin out still hold there.
+  double chestBelowFundus = 40;
   double spineDepth = 40; ///< mm: the rays' spine lies at least this deep in the rest body
   /// mm over which the displacement fades away from its targets (the screening of the bending
   /// energy; without it the back would move with the belly).
@@ -182,6 +188,9 @@ struct UterusHostingReport
   /// (of the fit whose figures these are).
   double boneCover = 0;
   std::size_t boneStops = 0;
+  /// Bulk targets left out because they would take the skin of the chest inwards
+  /// (chestBelowFundus).
+  std::size_t chestTargetsDropped = 0;
   double untangleRadiusUsed = 0;  ///< mm, of the last round
   std::size_t pointsUntangled = 0; ///< body points whose displacement the untangling blended
   double seconds = 0;

@@ -249,6 +249,7 @@ TEST(UterusHosting, TheSkinKeepsItsCoverOverTheBones)
   UterusHostingOptions o;
   o.fixedBeyond = 400;
   o.aboveFundus = 200;
+  o.chestBelowFundus = 0; // no chest in this scene: every target counts, as above the fundus
   auto deepestBoneOut = [&](const std::vector<Vec>& moved, const TriangleMesh& which)
   {
     TriangleMesh deformed = body;
@@ -517,4 +518,54 @@ TEST(UterusHosting, TheStretchedSkinIsRelaxedAndFittedAgain)
   EXPECT_LT(foldFigures(body, moved).sharpestAfter, 150.0);
   EXPECT_GT(farPointsUnmoved(body, moved, uterus, o.fixedBeyond), 100u);
   EXPECT_EQ(report.farPointsMoved, 0u);
+}
+
+// Above the fundus the image's trunk is the lower chest, whose breasts the segmentation rarely
+// holds: a bulk (r 90) narrower than the body (r 100) pulls the whole skin inwards, but from
+// chestBelowFundus under the uterus's top up no target takes the skin inwards (the breasts of the
+// seeds' 32-week model were flattened so), while below it the skin still follows the bulk.
+TEST(UterusHosting, TheChestIsNotPulledOntoTheBulk)
+{
+  const TriangleMesh body = ball(Vec::Zero(), 100);
+  const TriangleMesh uterus = ball(Vec(0, -40, -20), 30, 2.0); // its top at z = 10
+  const Box3 view{ Vec(-200, -200, -200), Vec(200, 30, 200) };
+  const TriangleMesh bulkMesh = cutBall(Vec::Zero(), 90, view);
+  const BulkSkin bulk = extractBulkSkin({ &bulkMesh }, { &uterus });
+  ASSERT_GT(bulk.points, 100u);
+  UterusHostingOptions o;
+  o.fixedBeyond = 400;
+  o.aboveFundus = 200; // the follow zone over the whole ball: only the chest rule differs
+  auto inwards = [&](const std::vector<Vec>& moved, double zlo, double zhi)
+  {
+    std::vector<double> in;
+    for (std::size_t i = 0; i < moved.size(); ++i)
+    {
+      const Vec& p = body.points[i];
+      if (p.y() < -40 && p.z() > zlo && p.z() < zhi)
+      {
+        in.push_back(p.norm() - moved[i].norm());
+      }
+    }
+    EXPECT_GT(in.size(), 30u);
+    std::sort(in.begin(), in.end());
+    return in[in.size() / 2]; // the median
+  };
+  UterusHostingOptions off = o;
+  off.chestBelowFundus = 0;
+  UterusHostingReport withoutRule, withRule;
+  const auto pulled = hostUterus(body, {}, uterus, &bulk, 5, off, &withoutRule);
+  const auto kept = hostUterus(body, {}, uterus, &bulk, 5, o, &withRule);
+  EXPECT_EQ(withoutRule.chestTargetsDropped, 0u);
+  EXPECT_GT(withRule.chestTargetsDropped, 50u);
+  // The chest (30 mm and more above the uterus's top, in front): onto the bulk without the rule,
+  // hardly moved with it.
+  EXPECT_GT(inwards(pulled, 40, 90), 8.0);
+  EXPECT_LT(inwards(kept, 40, 90), 0.5 * inwards(pulled, 40, 90));
+  // Below the chest's level (more than 40 mm under the top) the skin follows the bulk either way.
+  EXPECT_GT(inwards(kept, -90, -45), 8.0);
+  TriangleMesh deformed = body;
+  deformed.points = kept;
+  EXPECT_EQ(selfIntersections(deformed).pairs, 0u);
+  o.chestBelowFundus = -1;
+  EXPECT_THROW(hostUterus(body, {}, uterus, &bulk, 5, o), std::invalid_argument);
 }
