@@ -476,14 +476,15 @@ std::vector<Eigen::Vector3d> hostUterus(const TriangleMesh& body,
             const Vec sn = (skinNormals[std::size_t(t[0])] + skinNormals[std::size_t(t[1])] +
                              skinNormals[std::size_t(t[2])])
                              .normalized();
+            const bool matched =
+              sn.dot(dir) > o.minimumFacing && std::abs(hit.distance - r) < o.maxMatchDistance;
             const bool chestInwards = o.chestBelowFundus > 0 && hit.distance < r &&
                                       p.z() > uterusTop - o.chestBelowFundus;
-            if (sn.dot(dir) > o.minimumFacing && std::abs(hit.distance - r) < o.maxMatchDistance &&
-                chestInwards)
+            if (matched && chestInwards)
             {
               chestDropped[k] = 1;
             }
-            else if (sn.dot(dir) > o.minimumFacing && std::abs(hit.distance - r) < o.maxMatchDistance)
+            else if (matched)
             {
               bulkTarget[k] = hit.point;
               if (boneDistance && hit.distance < r)
