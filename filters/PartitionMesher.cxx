@@ -2,6 +2,8 @@
 
 #include <vtkSMPTools.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -50,6 +52,20 @@ struct CellLoops
   int start[13];
   int count = 0, loops = 0;
   bool pure = true; ///< every loop runs between the region and one other region all along
+  /// Per loop: the cell's corners inside the region that the loop's crossings cut off (bit c for
+  /// corner c), and whether the loop alone bounds its piece of the region's part of the cell's
+  /// faces (a disk; not where the piece is an annulus, bounded by several loops).
+  std::uint8_t corners[12];
+  bool disk[12];
+  /// Per loop: whether it runs between the region and one other all along, and that other (or
+  /// NoRegion).
+  bool pureLoop[12];
+  std::uint16_t partner[12];
+  /// Per loop: the cell's edges its crossings lie on (bit e for edge e).
+  std::uint16_t edges[12];
+  /// The corners inside the region, and the faces (bit f) where its two diagonal corners are
+  /// joined through the face.
+  std::uint8_t inside = 0, joinedFaces = 0;
 };
 
 struct RegionTriangles
@@ -412,17 +428,17 @@ public:
           {
             junction = junction || !loops[q].pure;
           }
-          Eigen::Vector3d apex = Eigen::Vector3d::Zero();
+          Eigen::Vector3d apexes[8][12];
           if (junction)
           {
-            apex = cellApex(loops, regionsHere);
+            junctionApexes(loops, regionsHere, base, apexes);
           }
           for (int q = 0; q < regionsHere; ++q)
           {
             const std::uint16_t r = loops[q].region;
             if (r < slotOf.size() && slotOf[r] >= 0)
             {
-              emitLoops(loops[q], base, junction, apex, out[slotOf[r]]);
+              emitLoops(loops[q], base, junction, apexes[q], out[slotOf[r]]);
             }
           }
         }
@@ -478,8 +494,38 @@ private:
   {
     int next[12];
     std::fill(next, next + 12, -1);
-    for (const auto& face : Cell.faces)
+    // The pieces of the region's part of the faces, by its corners: joined along the cell's
+    // edges and through the faces where the region's diagonal is joined.
+    int piece[8];
+    for (int c = 0; c < 8; ++c)
     {
+      piece[c] = c;
+    }
+    auto find = [&piece](int c)
+    {
+      while (piece[c] != c)
+      {
+        c = piece[c] = piece[piece[c]];
+      }
+      return c;
+    };
+    auto join = [&](int a, int b) { piece[find(a)] = find(b); };
+    for (const auto& edge : Cell.edges)
+    {
+      if (g[edge[0]] < 0 && g[edge[1]] < 0)
+      {
+        join(edge[0], edge[1]);
+      }
+    }
+    out.inside = 0;
+    out.joinedFaces = 0;
+    for (int c = 0; c < 8; ++c)
+    {
+      out.inside |= static_cast<std::uint8_t>(g[c] < 0 ? 1u << c : 0u);
+    }
+    for (int f = 0; f < 6; ++f)
+    {
+      const int* face = Cell.faces[f];
       int crossing[4], count = 0;
       bool entry[4];
       for (int k = 0; k < 4; ++k)
@@ -528,6 +574,12 @@ private:
             next[crossing[q]] = crossing[joined ? (q + 3) % 4 : (q + 1) % 4];
           }
         }
+        if (joined)
+        {
+          const int d = g[face[first]] < 0 ? first : 1 - first;
+          join(face[d], face[d + 2]);
+          out.joinedFaces |= static_cast<std::uint8_t>(1u << f);
+        }
       }
     }
     out.count = 0;
@@ -539,6 +591,9 @@ private:
       {
         continue;
       }
+      out.corners[out.loops] = 0;
+      out.edges[out.loops] = 0;
+      out.pureLoop[out.loops] = true;
       out.start[out.loops++] = out.count;
       int other = -1;
       for (int e = start; next[e] >= 0;)
@@ -546,17 +601,39 @@ private:
         const int lower = Cell.edges[e][0], upper = Cell.edges[e][1];
         out.keys[out.count++] = ((base + cornerOffset[lower]) << 3) | static_cast<Key>(lower ^ upper);
         const int outside = g[lower] < 0 ? upper : lower;
+        out.corners[out.loops - 1] |= static_cast<std::uint8_t>(1u << (lower ^ upper ^ outside));
+        out.edges[out.loops - 1] |= static_cast<std::uint16_t>(1u << e);
         if (other >= 0 && other != beyond[outside])
         {
           out.pure = false;
+          out.pureLoop[out.loops - 1] = false;
         }
         other = beyond[outside];
+        out.partner[out.loops - 1] = beyond[outside];
         const int following = next[e];
         next[e] = -1;
         e = following;
       }
     }
     out.start[out.loops] = out.count;
+    int loopsOfPiece[8] = { 0, 0, 0, 0, 0, 0, 0, 0 };
+    int pieceOf[12];
+    for (int q = 0; q < out.loops; ++q)
+    {
+      pieceOf[q] = -1;
+      for (int c = 0; c < 8 && pieceOf[q] < 0; ++c)
+      {
+        pieceOf[q] = (out.corners[q] >> c) & 1 ? find(c) : -1;
+      }
+      if (pieceOf[q] >= 0)
+      {
+        ++loopsOfPiece[pieceOf[q]];
+      }
+    }
+    for (int q = 0; q < out.loops; ++q)
+    {
+      out.disk[q] = pieceOf[q] >= 0 && loopsOfPiece[pieceOf[q]] == 1;
+    }
   }
 
   // The common apex of a cell where regions meet: the mean of its crossings, each once, summed in
@@ -594,14 +671,14 @@ private:
   }
 
   // Triangles of a region's loops (in order, outward). In a junction cell every loop is fanned
-  // from the cell's apex (one apex vertex per loop, all at one point). Elsewhere: a triangle; a
+  // from its apex (`apexes`, junctionApexes: the cell's apex, or one of the loop's own). Elsewhere: a triangle; a
   // quad split at its vertex of lowest key; a larger loop fanned from its centroid (the mean of
   // its crossings summed in key order; a fan from one of its vertices could reuse a diagonal
   // that the neighbouring cell uses too, which makes an edge of four triangles). Either way the
   // triangles depend only on the loop, its direction and the cell, so two regions with one loop
   // get the same triangles.
   void emitLoops(const CellLoops& l, std::uint64_t base, bool junction,
-    const Eigen::Vector3d& apex, RegionTriangles& out) const
+    const Eigen::Vector3d* apexes, RegionTriangles& out) const
   {
     // Codes 0, 3, 5, 6 and 7 are no edge of marching cubes: keys for the extra vertices of up
     // to five loops per region and cell.
@@ -624,7 +701,7 @@ private:
         }
         continue;
       }
-      Eigen::Vector3d centre = apex;
+      Eigen::Vector3d centre = junction ? apexes[q] : Eigen::Vector3d::Zero();
       if (!junction)
       {
         Key sorted[12];
@@ -645,6 +722,265 @@ private:
       }
     }
   }
+
+  static int fanned(const CellLoops& l)
+  {
+    int n = 0;
+    for (int q = 0; q < l.loops; ++q)
+    {
+      n += l.start[q + 1] - l.start[q] >= 3 ? 1 : 0;
+    }
+    return n;
+  }
+
+  static bool sameLoop(const CellLoops& a, int qa, const CellLoops& b, int qb)
+  {
+    const int n = a.start[qa + 1] - a.start[qa];
+    if (n != b.start[qb + 1] - b.start[qb])
+    {
+      return false;
+    }
+    Key x[12], y[12];
+    std::copy(a.keys + a.start[qa], a.keys + a.start[qa + 1], x);
+    std::copy(b.keys + b.start[qb], b.keys + b.start[qb + 1], y);
+    sortKeys(x, n);
+    sortKeys(y, n);
+    return std::equal(x, x + n, y);
+  }
+
+  // The apex of every loop of every region in a junction cell: the cell's apex, except where a
+  // region has several loops, which coned from one point would pinch the region there (two
+  // vertices at one place: CGAL counts their triangles as intersecting). Such a region's holes
+  // move first, each with what fills it (moveHole), then its disks (ownApex), until at most one
+  // of its loops is left at the cell's apex. A loop that runs between two regions all along is
+  // the same loop for both: where it moved for one, the other follows (it gains what the first
+  // loses), so that the two meshes still share its triangles.
+  void junctionApexes(const CellLoops* loops, int count, std::uint64_t base, Eigen::Vector3d (*apexes)[12]) const
+  {
+    const Eigen::Vector3d apex = cellApex(loops, count);
+    bool moved[8][12];
+    for (int q = 0; q < count; ++q)
+    {
+      std::fill(apexes[q], apexes[q] + 12, apex);
+      std::fill(moved[q], moved[q] + 12, false);
+    }
+    // The holes of a region with several loops, with what fills them (moveHole); then its
+    // disks (ownApex), until one loop at most is left at the cell's apex.
+    for (int q = 0; q < count; ++q)
+    {
+      int still = fanned(loops[q]);
+      for (int w = 0; w < loops[q].loops && still > 1; ++w)
+      {
+        if (!loops[q].disk[w] && loops[q].start[w + 1] - loops[q].start[w] >= 3 &&
+            moveHole(loops, count, q, w, base, apex, apexes, moved))
+        {
+          --still;
+        }
+      }
+    }
+    for (int q = 0; q < count; ++q)
+    {
+      if (fanned(loops[q]) < 2)
+      {
+        continue;
+      }
+      for (int w = 0; w < loops[q].loops; ++w)
+      {
+        if (loops[q].disk[w] && !moved[q][w] && loops[q].start[w + 1] - loops[q].start[w] >= 3)
+        {
+          apexes[q][w] = ownApex(loops[q], w, base, apex);
+          moved[q][w] = apexes[q][w] != apex;
+        }
+      }
+    }
+    // A loop that runs between two regions all along, moved for one of them: the other follows.
+    for (int q = 0; q < count; ++q)
+    {
+      for (int w = 0; w < loops[q].loops; ++w)
+      {
+        const CellLoops& l = loops[q];
+        if (!moved[q][w] || !l.pureLoop[w] || l.partner[w] == NoRegion)
+        {
+          continue;
+        }
+        for (int p = 0; p < count; ++p)
+        {
+          for (int v = 0; v < loops[p].loops && loops[p].region == l.partner[w]; ++v)
+          {
+            if (!moved[p][v] && sameLoop(l, w, loops[p], v))
+            {
+              apexes[p][v] = apexes[q][w];
+              moved[p][v] = true;
+            }
+          }
+        }
+      }
+    }
+  }
+
+  // A hole of a region's part of the faces (a loop of an annulus) that other regions fill: the
+  // loops of every region inside the hole, and the region's own loop round it, together form a
+  // cone from the cell's apex over the hole (their triangles shared among themselves only), which
+  // may move to an apex of its own, drawn towards the hole's corners: the hole's regions shrink
+  // and the region round it gains the sliver. Only where that cone lies inside the old one (the
+  // hole's corners behind every triangle of the loop's cone), each region has one loop in it and
+  // none of them moved yet. Returns whether the hole moved.
+  bool moveHole(const CellLoops* loops, int count, int q, int w, std::uint64_t base, const Eigen::Vector3d& apex,
+    Eigen::Vector3d (*apexes)[12], bool (*moved)[12]) const
+  {
+    const CellLoops& l = loops[q];
+    // The corners outside the region, in pieces: joined along edges and through the faces where
+    // the region's diagonal is not joined.
+    int piece[8];
+    for (int c = 0; c < 8; ++c)
+    {
+      piece[c] = c;
+    }
+    auto find = [&piece](int c)
+    {
+      while (piece[c] != c)
+      {
+        c = piece[c] = piece[piece[c]];
+      }
+      return c;
+    };
+    auto outside = [&l](int c) { return !((l.inside >> c) & 1); };
+    for (const auto& edge : Cell.edges)
+    {
+      if (outside(edge[0]) && outside(edge[1]))
+      {
+        piece[find(edge[0])] = find(edge[1]);
+      }
+    }
+    for (int f = 0; f < 6; ++f)
+    {
+      const int* face = Cell.faces[f];
+      if (!((l.joinedFaces >> f) & 1) && outside(face[0]) == outside(face[2]) && outside(face[1]) == outside(face[3]) &&
+          outside(face[0]) != outside(face[1]))
+      {
+        const int d = outside(face[0]) ? 0 : 1;
+        piece[find(face[d])] = find(face[d + 2]);
+      }
+    }
+    // The hole: the piece of the outside corners the loop's edges reach.
+    int hole = -1;
+    for (int e = 0; e < 12; ++e)
+    {
+      if ((l.edges[w] >> e) & 1)
+      {
+        const int c = outside(Cell.edges[e][0]) ? Cell.edges[e][0] : Cell.edges[e][1];
+        if (hole >= 0 && find(c) != hole)
+        {
+          return false;
+        }
+        hole = find(c);
+      }
+    }
+    if (hole < 0)
+    {
+      return false;
+    }
+    std::uint16_t holeEdges = 0;
+    std::uint8_t holeCorners = 0;
+    for (int c = 0; c < 8; ++c)
+    {
+      holeCorners |= static_cast<std::uint8_t>(outside(c) && find(c) == hole ? 1u << c : 0u);
+    }
+    for (int e = 0; e < 12; ++e)
+    {
+      holeEdges |= static_cast<std::uint16_t>(
+        ((holeCorners >> Cell.edges[e][0]) & 1) || ((holeCorners >> Cell.edges[e][1]) & 1) ? 1u << e : 0u);
+    }
+    // The loops in the hole: one per region, none moved.
+    int members[8][2], n = 0;
+    for (int p = 0; p < count; ++p)
+    {
+      int mine = 0;
+      for (int v = 0; v < loops[p].loops; ++v)
+      {
+        if (loops[p].start[v + 1] - loops[p].start[v] < 3 || (loops[p].edges[v] & ~holeEdges))
+        {
+          continue;
+        }
+        if (moved[p][v] || ++mine > 1 || n == 8)
+        {
+          return false;
+        }
+        members[n][0] = p;
+        members[n++][1] = v;
+      }
+    }
+    const Eigen::Vector3d c = meanCorner(base, holeCorners);
+    const Key* loop = l.keys + l.start[w];
+    const int m = l.start[w + 1] - l.start[w];
+    for (int e = 0; e < m; ++e)
+    {
+      const Eigen::Vector3d a = crossing(l.region, loop[e]) - apex;
+      const Eigen::Vector3d b = crossing(l.region, loop[(e + 1) % m]) - apex;
+      if (a.cross(b).dot(c - apex) <= 0)
+      {
+        return false;
+      }
+    }
+    const Eigen::Vector3d moving = apex + OwnApexShare * (c - apex);
+    for (int k = 0; k < n; ++k)
+    {
+      apexes[members[k][0]][members[k][1]] = moving;
+      moved[members[k][0]][members[k][1]] = true;
+    }
+    return true;
+  }
+
+  Eigen::Vector3d meanCorner(std::uint64_t base, std::uint8_t corners) const
+  {
+    const int i = static_cast<int>(base % N[0]);
+    const int j = static_cast<int>((base / N[0]) % N[1]);
+    const int k = static_cast<int>(base / (static_cast<std::uint64_t>(N[0]) * N[1]));
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      if ((corners >> corner) & 1)
+      {
+        c += position(i + offset(corner, 0), j + offset(corner, 1), k + offset(corner, 2));
+        ++n;
+      }
+    }
+    return c / std::max(1, n);
+  }
+
+  // In a junction cell where a region has several loops, coning them all from the cell's apex
+  // would pinch the region there (two vertices at one place, which touch). Each loop gets its
+  // own apex instead, drawn a little from the cell's apex towards the region's corners the loop
+  // cuts off (their mean c). The region's part of the cell, the cone over its part of the faces,
+  // then shrinks into itself: for a loop round one corner the new cone (a union of tetrahedra
+  // (apex', corner, two crossings)) lies inside the old one (apex' lies on the old tetrahedra's
+  // edge from the apex to the corner), and in general it does where the region's part of the
+  // faces, seen from the apex, is star-shaped about c; checked here by c lying behind every
+  // triangle of the old cone (else the cell's apex is kept). The sliver between the old cone and
+  // the new one goes to the region across a loop that runs between two regions all along (it
+  // follows), and to no region otherwise.
+  Eigen::Vector3d ownApex(const CellLoops& l, int q, std::uint64_t base, const Eigen::Vector3d& apex) const
+  {
+    if (!l.corners[q])
+    {
+      return apex;
+    }
+    const Eigen::Vector3d c = meanCorner(base, l.corners[q]);
+    const Key* loop = l.keys + l.start[q];
+    const int m = l.start[q + 1] - l.start[q];
+    for (int e = 0; e < m; ++e)
+    {
+      const Eigen::Vector3d a = crossing(l.region, loop[e]) - apex;
+      const Eigen::Vector3d b = crossing(l.region, loop[(e + 1) % m]) - apex;
+      if (a.cross(b).dot(c - apex) >= 0)
+      {
+        return apex;
+      }
+    }
+    return apex + OwnApexShare * (c - apex);
+  }
+  static constexpr double OwnApexShare = 0.05;
 
   double H;
   int B;

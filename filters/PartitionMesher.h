@@ -11,8 +11,12 @@
 // crossings is triangulated in a way that depends on the loop alone. So the meshes of two
 // regions that meet share their vertices and triangles there instead of crossing each other
 // (marching cubes with a fixed case table decides an ambiguous face of a region and of its
-// complement alike, and the two meshes then overlap by a fraction of a cell). Meshes are closed,
-// manifold (no node value is zero) and outward-oriented.
+// complement alike, and the two meshes then overlap by a fraction of a cell). In a cell where
+// three or more regions (or a region and the void) meet, every loop is coned from the cell's
+// apex, except that a region with several loops there gets an apex per loop, drawn into the part
+// that loop bounds, so that it does not pinch to a point. Meshes are closed, manifold (no node
+// value is zero), outward-oriented, and touch or cross themselves nowhere (CGAL's
+// self_intersections finds no pair on the real atlases of the tests).
 //
 // Only blocks that may hold a surface are evaluated node by node (a narrow band); the other
 // blocks take the value at their centre.

@@ -553,8 +553,9 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
         pairs += r.pairs;
         touching += r.touching;
         if (r.pairs > r.touching && which == &mls)
-          std::printf("#   self-intersections: label %d, %zu pairs of triangles (%zu touching at a point)\n", v,
-            r.pairs, r.touching);
+          std::printf("#   self-intersections: label %d, %zu pairs of triangles (%zu touching at a point), the first "
+                      "crossing near (%.2f, %.2f, %.2f)\n",
+            v, r.pairs, r.touching, r.firstCrossing.x(), r.firstCrossing.y(), r.firstCrossing.z());
       }
       std::printf("# self-intersections of the %s meshes: %zu labels with intersecting triangles (%zu pairs, %zu of "
                   "them touching at a vertex's place only), %zu not manifold (not checked)\n",

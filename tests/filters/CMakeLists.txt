@@ -37,10 +37,11 @@ gravida_add_gtest(gravida_registration_tests
   LIBS gravida_filters)
 vtk_module_autoinit(TARGETS gravida_registration_tests MODULES ${VTK_LIBRARIES})
 
-# Every tissue of whole phantoms reconstructed at once: no mesh inside another (about a minute).
+# Every tissue of whole phantoms and of two real atlases reconstructed at once: no mesh inside another,
+# none crossing itself (about two minutes).
 gravida_add_gtest(gravida_nesting_tests
   SOURCES reconstruction/PhantomNestingTest.cxx
-  LIBS gravida_filters
+  LIBS gravida_io gravida_filters
   LABEL slow
   TIMEOUT 900)
 vtk_module_autoinit(TARGETS gravida_nesting_tests MODULES ${VTK_LIBRARIES})

@@ -6,6 +6,7 @@
 #include "PartitionMesher.h"
 
 #include "deformation/TriangleMeshDistance.h"
+#include "reconstruction/MeshSelfIntersection.h"
 
 #include <gtest/gtest.h>
 
@@ -256,6 +257,13 @@ TEST(PartitionMesher, VoronoiCellsNeverOverlap)
       EXPECT_TRUE(p.closed) << "region " << a + 1;
       EXPECT_EQ(p.nonManifoldVertices, 0u) << "region " << a + 1;
       EXPECT_EQ(p.inconsistentEdges, 0u) << "region " << a + 1;
+      // Where a cell's corners of one region are cut off by several loops of crossings, coning
+      // them all from the cell's apex made two vertices at one place (CGAL counts the triangles
+      // there as intersecting: 297 pairs over both spacings before each loop got its own apex).
+      const SelfIntersectionReport self = selfIntersections(meshes[a]);
+      EXPECT_TRUE(self.checked) << "region " << a + 1;
+      EXPECT_EQ(self.pairs, 0u) << "region " << a + 1 << " at spacing " << spacing << ", " << self.touching
+                                << " pairs touching";
       total += p.signedVolume;
       for (std::size_t b = 0; b < meshes.size(); ++b)
       {
