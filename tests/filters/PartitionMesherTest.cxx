@@ -280,6 +280,67 @@ TEST(PartitionMesher, VoronoiCellsNeverOverlap)
   }
 }
 
+// A partition built so that in every cell one region's part of the cell's faces is a band with
+// a hole on either side, each hole filled by two other regions: region 1 holds the nodes with
+// i + j odd (two opposite vertical edges of every cell, joined through the horizontal faces by
+// its rank), regions 2 and 3 the others, alternating along z. Coned from one apex per cell,
+// region 1 pinched to a point in every cell (two vertices at one place, touching triangles);
+// with an apex per hole none of the three meshes touches or crosses itself, and none lies inside
+// another.
+TEST(PartitionMesher, ABandBetweenTwoFilledHolesDoesNotPinch)
+{
+  auto band = [](const Eigen::Vector3d& p)
+  {
+    const long i = std::lround(p.x()), j = std::lround(p.y()), k = std::lround(p.z());
+    PartitionNode n;
+    n.margin = 0.5f;
+    if (p.norm() > 6)
+    {
+      n.region = 0;
+    }
+    else if ((i + j) % 2 != 0)
+    {
+      n.region = 1;
+    }
+    else
+    {
+      n.region = k % 2 == 0 ? 2 : 3;
+    }
+    return n;
+  };
+  PartitionMeshOptions o;
+  o.spacing = 1.0;
+  o.joinRank = { 0, 3, 1, 2 };
+  o.evaluatePoint = band;
+  o.evaluateBlock = [&band](const std::vector<Eigen::Vector3d>& points, std::vector<PartitionNode>& nodes)
+  {
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+      nodes[i] = band(points[i]);
+    }
+  };
+  o.blockMayHoldSurface = [](const Eigen::Vector3d&, double) { return true; };
+  const auto meshes = meshPartition(Box3{ Eigen::Vector3d(-8, -8, -8), Eigen::Vector3d(8, 8, 8) }, { 1, 2, 3 }, o);
+  ASSERT_EQ(meshes.size(), 3u);
+  for (std::size_t a = 0; a < meshes.size(); ++a)
+  {
+    ASSERT_FALSE(meshes[a].triangles.empty()) << "region " << a + 1;
+    const MeshProperties p = computeMeshProperties(meshes[a]);
+    EXPECT_TRUE(p.closed) << "region " << a + 1;
+    EXPECT_EQ(p.nonManifoldVertices, 0u) << "region " << a + 1;
+    const SelfIntersectionReport self = selfIntersections(meshes[a]);
+    EXPECT_TRUE(self.checked) << "region " << a + 1;
+    EXPECT_EQ(self.pairs, 0u) << "region " << a + 1 << ", " << self.touching << " pairs touching";
+    for (std::size_t b = 0; b < meshes.size(); ++b)
+    {
+      if (a != b)
+      {
+        EXPECT_EQ(verticesInside(meshes[a], meshes[b], 1e-9), 0u) << "region " << a + 1 << " inside region " << b + 1;
+      }
+    }
+  }
+}
+
 // removeSmallPieces on labellings whose pieces are known by construction.
 namespace
 {
