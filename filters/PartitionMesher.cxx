@@ -44,6 +44,21 @@ void sortKeys(Key* keys, int n)
   }
 }
 
+// Pieces of a cell's corners (union-find over its 8 corners).
+struct CornerPieces
+{
+  int piece[8] = { 0, 1, 2, 3, 4, 5, 6, 7 };
+  int find(int c)
+  {
+    while (piece[c] != c)
+    {
+      c = piece[c] = piece[piece[c]];
+    }
+    return c;
+  }
+  void join(int a, int b) { piece[find(a)] = find(b); }
+};
+
 // The loops of crossings of one region in one cell (at most 12 crossings).
 struct CellLoops
 {
@@ -496,25 +511,12 @@ private:
     std::fill(next, next + 12, -1);
     // The pieces of the region's part of the faces, by its corners: joined along the cell's
     // edges and through the faces where the region's diagonal is joined.
-    int piece[8];
-    for (int c = 0; c < 8; ++c)
-    {
-      piece[c] = c;
-    }
-    auto find = [&piece](int c)
-    {
-      while (piece[c] != c)
-      {
-        c = piece[c] = piece[piece[c]];
-      }
-      return c;
-    };
-    auto join = [&](int a, int b) { piece[find(a)] = find(b); };
+    CornerPieces pieces;
     for (const auto& edge : Cell.edges)
     {
       if (g[edge[0]] < 0 && g[edge[1]] < 0)
       {
-        join(edge[0], edge[1]);
+        pieces.join(edge[0], edge[1]);
       }
     }
     out.inside = 0;
@@ -577,7 +579,7 @@ private:
         if (joined)
         {
           const int d = g[face[first]] < 0 ? first : 1 - first;
-          join(face[d], face[d + 2]);
+          pieces.join(face[d], face[d + 2]);
           out.joinedFaces |= static_cast<std::uint8_t>(1u << f);
         }
       }
@@ -623,7 +625,7 @@ private:
       pieceOf[q] = -1;
       for (int c = 0; c < 8 && pieceOf[q] < 0; ++c)
       {
-        pieceOf[q] = (out.corners[q] >> c) & 1 ? find(c) : -1;
+        pieceOf[q] = (out.corners[q] >> c) & 1 ? pieces.find(c) : -1;
       }
       if (pieceOf[q] >= 0)
       {
@@ -733,6 +735,8 @@ private:
     return n;
   }
 
+  // Whether loop qb of b is loop qa of a run the other way round (the same crossings in the
+  // reverse cyclic order: the same triangles seen from the other side).
   static bool sameLoop(const CellLoops& a, int qa, const CellLoops& b, int qb)
   {
     const int n = a.start[qa + 1] - a.start[qa];
@@ -740,21 +744,32 @@ private:
     {
       return false;
     }
-    Key x[12], y[12];
-    std::copy(a.keys + a.start[qa], a.keys + a.start[qa + 1], x);
-    std::copy(b.keys + b.start[qb], b.keys + b.start[qb + 1], y);
-    sortKeys(x, n);
-    sortKeys(y, n);
-    return std::equal(x, x + n, y);
+    const Key* x = a.keys + a.start[qa];
+    const Key* y = b.keys + b.start[qb];
+    const int at = static_cast<int>(std::find(y, y + n, x[0]) - y);
+    if (at == n)
+    {
+      return false;
+    }
+    for (int k = 1; k < n; ++k)
+    {
+      if (y[((at - k) % n + n) % n] != x[k])
+      {
+        return false;
+      }
+    }
+    return true;
   }
 
   // The apex of every loop of every region in a junction cell: the cell's apex, except where a
   // region has several loops, which coned from one point would pinch the region there (two
   // vertices at one place: CGAL counts their triangles as intersecting). Such a region's holes
   // move first, each with what fills it (moveHole), then its disks (ownApex), until at most one
-  // of its loops is left at the cell's apex. A loop that runs between two regions all along is
-  // the same loop for both: where it moved for one, the other follows (it gains what the first
-  // loses), so that the two meshes still share its triangles.
+  // of its loops is left at the cell's apex, where the guards allow. A loop that runs between
+  // two regions all along is, where the other region has it run the other way round
+  // (sameLoop), the same loop for both: where it moved for one, the other follows (it gains what
+  // the first loses), so that the two meshes still share its triangles; elsewhere the sliver is
+  // left to no region.
   void junctionApexes(const CellLoops* loops, int count, std::uint64_t base, Eigen::Vector3d (*apexes)[12]) const
   {
     const Eigen::Vector3d apex = cellApex(loops, count);
@@ -764,27 +779,31 @@ private:
       std::fill(apexes[q], apexes[q] + 12, apex);
       std::fill(moved[q], moved[q] + 12, false);
     }
-    // The holes of a region with several loops, with what fills them (moveHole); then its
-    // disks (ownApex), until one loop at most is left at the cell's apex.
+    // The holes of a region with several loops at the cell's apex, with what fills them
+    // (moveHole); then its disks (ownApex); each until one loop at most is left there (or the
+    // guards refuse: the pinch then stays).
+    auto stillAtApex = [&](int q)
+    {
+      int n = 0;
+      for (int w = 0; w < loops[q].loops; ++w)
+      {
+        n += loops[q].start[w + 1] - loops[q].start[w] >= 3 && !moved[q][w] ? 1 : 0;
+      }
+      return n;
+    };
     for (int q = 0; q < count; ++q)
     {
-      int still = fanned(loops[q]);
-      for (int w = 0; w < loops[q].loops && still > 1; ++w)
+      for (int w = 0; w < loops[q].loops && stillAtApex(q) > 1; ++w)
       {
-        if (!loops[q].disk[w] && loops[q].start[w + 1] - loops[q].start[w] >= 3 &&
-            moveHole(loops, count, q, w, base, apex, apexes, moved))
+        if (!loops[q].disk[w] && !moved[q][w] && loops[q].start[w + 1] - loops[q].start[w] >= 3)
         {
-          --still;
+          moveHole(loops, count, q, w, base, apex, apexes, moved);
         }
       }
     }
     for (int q = 0; q < count; ++q)
     {
-      if (fanned(loops[q]) < 2)
-      {
-        continue;
-      }
-      for (int w = 0; w < loops[q].loops; ++w)
+      for (int w = 0; w < loops[q].loops && stillAtApex(q) > 1; ++w)
       {
         if (loops[q].disk[w] && !moved[q][w] && loops[q].start[w + 1] - loops[q].start[w] >= 3)
         {
@@ -821,35 +840,23 @@ private:
   // A hole of a region's part of the faces (a loop of an annulus) that other regions fill: the
   // loops of every region inside the hole, and the region's own loop round it, together form a
   // cone from the cell's apex over the hole (their triangles shared among themselves only), which
-  // may move to an apex of its own, drawn towards the hole's corners: the hole's regions shrink
-  // and the region round it gains the sliver. Only where that cone lies inside the old one (the
-  // hole's corners behind every triangle of the loop's cone), each region has one loop in it and
-  // none of them moved yet. Returns whether the hole moved.
+  // may move to an apex of its own, drawn towards the hole's corners: what fills the hole
+  // shrinks as a whole and the region round it gains the sliver. Only where that cone lies inside
+  // the old one (the hole's corners in front of every outward triangle of the region's loop),
+  // each region has one loop in it and none of them moved yet. Returns whether the hole moved.
   bool moveHole(const CellLoops* loops, int count, int q, int w, std::uint64_t base, const Eigen::Vector3d& apex,
     Eigen::Vector3d (*apexes)[12], bool (*moved)[12]) const
   {
     const CellLoops& l = loops[q];
     // The corners outside the region, in pieces: joined along edges and through the faces where
     // the region's diagonal is not joined.
-    int piece[8];
-    for (int c = 0; c < 8; ++c)
-    {
-      piece[c] = c;
-    }
-    auto find = [&piece](int c)
-    {
-      while (piece[c] != c)
-      {
-        c = piece[c] = piece[piece[c]];
-      }
-      return c;
-    };
+    CornerPieces pieces;
     auto outside = [&l](int c) { return !((l.inside >> c) & 1); };
     for (const auto& edge : Cell.edges)
     {
       if (outside(edge[0]) && outside(edge[1]))
       {
-        piece[find(edge[0])] = find(edge[1]);
+        pieces.join(edge[0], edge[1]);
       }
     }
     for (int f = 0; f < 6; ++f)
@@ -859,7 +866,7 @@ private:
           outside(face[0]) != outside(face[1]))
       {
         const int d = outside(face[0]) ? 0 : 1;
-        piece[find(face[d])] = find(face[d + 2]);
+        pieces.join(face[d], face[d + 2]);
       }
     }
     // The hole: the piece of the outside corners the loop's edges reach.
@@ -869,11 +876,11 @@ private:
       if ((l.edges[w] >> e) & 1)
       {
         const int c = outside(Cell.edges[e][0]) ? Cell.edges[e][0] : Cell.edges[e][1];
-        if (hole >= 0 && find(c) != hole)
+        if (hole >= 0 && pieces.find(c) != hole)
         {
           return false;
         }
-        hole = find(c);
+        hole = pieces.find(c);
       }
     }
     if (hole < 0)
@@ -884,7 +891,7 @@ private:
     std::uint8_t holeCorners = 0;
     for (int c = 0; c < 8; ++c)
     {
-      holeCorners |= static_cast<std::uint8_t>(outside(c) && find(c) == hole ? 1u << c : 0u);
+      holeCorners |= static_cast<std::uint8_t>(outside(c) && pieces.find(c) == hole ? 1u << c : 0u);
     }
     for (int e = 0; e < 12; ++e)
     {

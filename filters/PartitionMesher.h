@@ -14,9 +14,10 @@
 // complement alike, and the two meshes then overlap by a fraction of a cell). In a cell where
 // three or more regions (or a region and the void) meet, every loop is coned from the cell's
 // apex, except that a region with several loops there gets an apex per loop, drawn into the part
-// that loop bounds, so that it does not pinch to a point. Meshes are closed, manifold (no node
-// value is zero), outward-oriented, and touch or cross themselves nowhere (CGAL's
-// self_intersections finds no pair on the real atlases of the tests).
+// that loop bounds, so that it does not pinch to a point (where a guard refuses the move, the
+// pinch stays). Meshes are closed, manifold (no node value is zero) and outward-oriented; CGAL's
+// self_intersections finds no pair on them on the whole phantoms and the real atlases of the
+// tests.
 //
 // Only blocks that may hold a surface are evaluated node by node (a narrow band); the other
 // blocks take the value at their centre.

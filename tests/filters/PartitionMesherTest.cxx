@@ -281,7 +281,8 @@ TEST(PartitionMesher, VoronoiCellsNeverOverlap)
 }
 
 // A partition built so that in every cell one region's part of the cell's faces is a band with
-// a hole on either side, each hole filled by two other regions: region 1 holds the nodes with
+// a hole on either side, each hole held by two other regions (meeting at a point of each side
+// face, with a little void between them and the band there): region 1 holds the nodes with
 // i + j odd (two opposite vertical edges of every cell, joined through the horizontal faces by
 // its rank), regions 2 and 3 the others, alternating along z. Coned from one apex per cell,
 // region 1 pinched to a point in every cell (two vertices at one place, touching triangles);
