@@ -12,10 +12,11 @@
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --ga 32 --all --method mls
 //   or, on a real atlas (a 1 mm label map) cut to 1 x 1 x 4 mm by keeping every fourth slice:
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --atlas FILE.nii.gz [--labels 3,7,12]
-//     [--step 4] [--nesting]: MLS and Slicer's chain on the thick map, each label scored against two
+//     [--step 4] [--nesting] [--where]: MLS and Slicer's chain on the thick map, each label scored against two
 //     references on the 1 mm map (Slicer's chain, and the raw discrete flying-edges surface) and
 //     their average; the volume against the thick map's voxels; the wall-time ratio MLS / Slicer;
-//     with --nesting, the vertices of each MLS mesh inside another's, and self-intersections.
+//     with --nesting, the vertices of each MLS mesh inside another's, and self-intersections;
+//     with --where, each label's directed p95 (mesh to anatomy, anatomy to mesh).
 // For each tissue and method: symmetric mean and 95th-percentile surface distance to the exact
 // surface, Hausdorff distance, mean normal deviation (degrees), volume error (%), components and
 // wall time, with the ratios to Slicer's chain measured in the same run.
@@ -239,9 +240,26 @@ void addNoise(LabelMap& m, const std::vector<LabelValue>& tissues, unsigned seed
 
 // Symmetric mean and 95th percentile of the distances between two meshes (every vertex of each
 // to the other surface).
-std::pair<double, double> symmetricDistance(const TriangleMesh& a, vtkPolyData* aPd, const TriangleMesh& b, vtkPolyData* bPd)
+// The 95th percentile of some distances (NAN for none).
+double percentile95(std::vector<double> x)
+{
+  if (x.empty())
+    return NAN;
+  std::sort(x.begin(), x.end());
+  return x[static_cast<std::size_t>(0.95 * (x.size() - 1))];
+}
+
+// Mean and 95th percentile of the distances of a's vertices to b and of b's to a, pooled; with
+// `directed`, also the 95th percentile of each direction alone (a to b, b to a).
+std::pair<double, double> symmetricDistance(const TriangleMesh& a, vtkPolyData* aPd, const TriangleMesh& b, vtkPolyData* bPd,
+  double* directed = nullptr)
 {
   std::vector<double> all = distances(a, bPd), ba = distances(b, aPd);
+  if (directed)
+  {
+    directed[0] = percentile95(all);
+    directed[1] = percentile95(ba);
+  }
   all.insert(all.end(), ba.begin(), ba.end());
   if (all.empty())
     return { NAN, NAN };
@@ -384,6 +402,9 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
     LabelValue label = 0;
     double mean[2][2] = { { NAN, NAN }, { NAN, NAN } }, p95[2][2] = { { NAN, NAN }, { NAN, NAN } };
     double volErr[2] = { NAN, NAN };
+    // [method][reference]: p95 of the mesh's vertices to the 1 mm anatomy, and back.
+    double out[2][2] = { { NAN, NAN }, { NAN, NAN } }, in[2][2] = { { NAN, NAN }, { NAN, NAN } };
+    std::size_t vertices[2] = { 0, 0 };
     double fineVolErr = NAN;  // the MLS mesh's volume against the 1 mm map's voxels
     double thickVolErr = NAN; // the thick map's voxels against the 1 mm map's
     double phaseSpread = NAN; // the thick map's voxels over the n choices of the first slice, max - min (%)
@@ -443,8 +464,14 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
           if (meshes[m]->empty() || refs[0].empty())
             continue;
           auto pd = toPolyData(*meshes[m]);
+          row.vertices[m] = meshes[m]->points.size();
           for (int f = 0; f < 2; ++f)
-            std::tie(row.mean[m][f], row.p95[m][f]) = symmetricDistance(*meshes[m], pd, refs[f], refPd[f]);
+          {
+            double directed[2];
+            std::tie(row.mean[m][f], row.p95[m][f]) = symmetricDistance(*meshes[m], pd, refs[f], refPd[f], directed);
+            row.out[m][f] = directed[0];
+            row.in[m][f] = directed[1];
+          }
           const MeshProperties p = computeMeshProperties(*meshes[m]);
           row.volErr[m] = labelVolume > 0 ? 100.0 * (p.signedVolume - labelVolume) / labelVolume : NAN;
           if (m == 0)
@@ -537,6 +564,36 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
     median(mlsToFine), median(thickToFine), median(spreads),
     spreads.empty() ? NAN : *std::max_element(spreads.begin(), spreads.end()), stableOk, spreadBelow4, unstableOk,
     scored - spreadBelow4);
+  {
+    // Which side the tails are on: the p95 of each direction alone (each the average over the two
+    // references), and the comparison with both directions weighted alike (the pooled p95 above
+    // weighs each mesh by its vertices, and the MLS meshes have several times Slicer's).
+    std::vector<double> out[2], in[2], vertexRatio;
+    int alike = 0, compared = 0;
+    for (const Row& row : rows)
+    {
+      auto avg = [](const double x[2]) { return 0.5 * (x[0] + x[1]); };
+      if (std::isnan(avg(row.out[0])) || std::isnan(avg(row.out[1])))
+        continue;
+      for (int m = 0; m < 2; ++m)
+      {
+        out[m].push_back(avg(row.out[m]));
+        in[m].push_back(avg(row.in[m]));
+      }
+      vertexRatio.push_back(double(row.vertices[0]) / std::max<std::size_t>(1, row.vertices[1]));
+      ++compared;
+      alike += 0.5 * (avg(row.out[0]) + avg(row.in[0])) <= 0.5 * (avg(row.out[1]) + avg(row.in[1])) ? 1 : 0;
+      if (printWhere)
+        std::printf("#   directed p95 (mm), label %d: mls mesh to anatomy %.3f, anatomy to mesh %.3f; slicer %.3f, "
+                    "%.3f; vertices %zu / %zu\n",
+          row.label, avg(row.out[0]), avg(row.in[0]), avg(row.out[1]), avg(row.in[1]), row.vertices[0],
+          row.vertices[1]);
+    }
+    std::printf("# directed p95, median over the labels: mls mesh to anatomy %.2f mm, anatomy to mesh %.2f; slicer "
+                "%.2f, %.2f; vertices mls / slicer median %.2f; with both directions weighted alike, mls <= slicer "
+                "for %d of %d labels\n",
+      median(out[0]), median(in[0]), median(out[1]), median(in[1]), median(vertexRatio), alike, compared);
+  }
   if (nesting)
   {
     // Self-intersections (CGAL), every label's mesh.
