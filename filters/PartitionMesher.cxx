@@ -725,16 +725,6 @@ private:
     }
   }
 
-  static int fanned(const CellLoops& l)
-  {
-    int n = 0;
-    for (int q = 0; q < l.loops; ++q)
-    {
-      n += l.start[q + 1] - l.start[q] >= 3 ? 1 : 0;
-    }
-    return n;
-  }
-
   // Whether loop qb of b is loop qa of a run the other way round (the same crossings in the
   // reverse cyclic order: the same triangles seen from the other side).
   static bool sameLoop(const CellLoops& a, int qa, const CellLoops& b, int qb)
@@ -787,7 +777,7 @@ private:
       int n = 0;
       for (int w = 0; w < loops[q].loops; ++w)
       {
-        n += loops[q].start[w + 1] - loops[q].start[w] >= 3 && !moved[q][w] ? 1 : 0;
+        n += moved[q][w] ? 0 : 1;
       }
       return n;
     };
@@ -795,7 +785,7 @@ private:
     {
       for (int w = 0; w < loops[q].loops && stillAtApex(q) > 1; ++w)
       {
-        if (!loops[q].disk[w] && !moved[q][w] && loops[q].start[w + 1] - loops[q].start[w] >= 3)
+        if (!loops[q].disk[w] && !moved[q][w])
         {
           moveHole(loops, count, q, w, base, apex, apexes, moved);
         }
@@ -805,7 +795,7 @@ private:
     {
       for (int w = 0; w < loops[q].loops && stillAtApex(q) > 1; ++w)
       {
-        if (loops[q].disk[w] && !moved[q][w] && loops[q].start[w + 1] - loops[q].start[w] >= 3)
+        if (loops[q].disk[w] && !moved[q][w])
         {
           apexes[q][w] = ownApex(loops[q], w, base, apex);
           moved[q][w] = apexes[q][w] != apex;
@@ -905,7 +895,7 @@ private:
       int mine = 0;
       for (int v = 0; v < loops[p].loops; ++v)
       {
-        if (loops[p].start[v + 1] - loops[p].start[v] < 3 || (loops[p].edges[v] & ~holeEdges))
+        if (loops[p].edges[v] & ~holeEdges)
         {
           continue;
         }
@@ -917,19 +907,11 @@ private:
         members[n++][1] = v;
       }
     }
-    const Eigen::Vector3d c = meanCorner(base, holeCorners);
-    const Key* loop = l.keys + l.start[w];
-    const int m = l.start[w + 1] - l.start[w];
-    for (int e = 0; e < m; ++e)
+    const Eigen::Vector3d moving = drawnApex(l, w, apex, meanCorner(base, holeCorners), +1);
+    if (moving == apex)
     {
-      const Eigen::Vector3d a = crossing(l.region, loop[e]) - apex;
-      const Eigen::Vector3d b = crossing(l.region, loop[(e + 1) % m]) - apex;
-      if (a.cross(b).dot(c - apex) <= 0)
-      {
-        return false;
-      }
+      return false;
     }
-    const Eigen::Vector3d moving = apex + OwnApexShare * (c - apex);
     for (int k = 0; k < n; ++k)
     {
       apexes[members[k][0]][members[k][1]] = moving;
@@ -969,18 +951,21 @@ private:
   // follows), and to no region otherwise.
   Eigen::Vector3d ownApex(const CellLoops& l, int q, std::uint64_t base, const Eigen::Vector3d& apex) const
   {
-    if (!l.corners[q])
-    {
-      return apex;
-    }
-    const Eigen::Vector3d c = meanCorner(base, l.corners[q]);
-    const Key* loop = l.keys + l.start[q];
-    const int m = l.start[q + 1] - l.start[q];
+    return l.corners[q] ? drawnApex(l, q, apex, meanCorner(base, l.corners[q]), -1) : apex;
+  }
+
+  // The apex of loop w drawn from the cell's apex a little towards c, where c lies on the side
+  // `side` (+1 in front, -1 behind) of every outward triangle (apex, crossing, next crossing) of
+  // the loop's old cone; else the cell's apex.
+  Eigen::Vector3d drawnApex(const CellLoops& l, int w, const Eigen::Vector3d& apex, const Eigen::Vector3d& c, int side) const
+  {
+    const Key* loop = l.keys + l.start[w];
+    const int m = l.start[w + 1] - l.start[w];
     for (int e = 0; e < m; ++e)
     {
       const Eigen::Vector3d a = crossing(l.region, loop[e]) - apex;
       const Eigen::Vector3d b = crossing(l.region, loop[(e + 1) % m]) - apex;
-      if (a.cross(b).dot(c - apex) >= 0)
+      if (side * a.cross(b).dot(c - apex) <= 0)
       {
         return apex;
       }

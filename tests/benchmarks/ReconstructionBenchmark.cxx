@@ -82,7 +82,16 @@ std::vector<double> distances(const TriangleMesh& from, vtkPolyData* to)
   return out;
 }
 
-bool printWhere = false; // --where: where each mesh is farthest from the truth and back
+bool printWhere = false; // --where: where each mesh is farthest from the truth and back; atlases: each label's directed p95
+
+// The 95th percentile of some distances (NAN for none).
+double percentile95(std::vector<double> x)
+{
+  if (x.empty())
+    return NAN;
+  std::sort(x.begin(), x.end());
+  return x[static_cast<std::size_t>(0.95 * (x.size() - 1))];
+}
 
 void printFarthest(const char* what, const TriangleMesh& m, const std::vector<double>& d)
 {
@@ -158,9 +167,8 @@ Figures measure(const TriangleMesh& mesh, const TriangleMesh& truth, const Utero
     sum += x;
   }
   f.mean = sum / all.size();
-  std::sort(all.begin(), all.end());
-  f.p95 = all[static_cast<std::size_t>(0.95 * (all.size() - 1))];
-  f.hausdorff = all.back();
+  f.hausdorff = *std::max_element(all.begin(), all.end());
+  f.p95 = percentile95(std::move(all));
   // Normal deviation: mesh vertex normals against the gradient of the exact region function.
   vtkNew<vtkPolyDataNormals> normals;
   normals->SetInputData(meshPd);
@@ -238,17 +246,6 @@ void addNoise(LabelMap& m, const std::vector<LabelValue>& tissues, unsigned seed
   }
 }
 
-// Symmetric mean and 95th percentile of the distances between two meshes (every vertex of each
-// to the other surface).
-// The 95th percentile of some distances (NAN for none).
-double percentile95(std::vector<double> x)
-{
-  if (x.empty())
-    return NAN;
-  std::sort(x.begin(), x.end());
-  return x[static_cast<std::size_t>(0.95 * (x.size() - 1))];
-}
-
 // Mean and 95th percentile of the distances of a's vertices to b and of b's to a, pooled; with
 // `directed`, also the 95th percentile of each direction alone (a to b, b to a).
 std::pair<double, double> symmetricDistance(const TriangleMesh& a, vtkPolyData* aPd, const TriangleMesh& b, vtkPolyData* bPd,
@@ -266,8 +263,7 @@ std::pair<double, double> symmetricDistance(const TriangleMesh& a, vtkPolyData* 
   double sum = 0;
   for (double x : all)
     sum += x;
-  std::sort(all.begin(), all.end());
-  return { sum / all.size(), all[static_cast<std::size_t>(0.95 * (all.size() - 1))] };
+  return { sum / all.size(), percentile95(std::move(all)) };
 }
 
 // Label names of the table beside the atlas (MRIcron's FILE.nii.txt), when there is one.
