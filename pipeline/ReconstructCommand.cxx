@@ -161,6 +161,8 @@ void runReconstructJob(const ReconstructJob& job,
       { "normals_after_smoothing", resolved.normalsAfterSmoothing },
       { "speck_voxels", resolved.speckVoxels },
       { "hole_threshold_mm", resolved.holeThreshold },
+      { "bound_by_label_map", resolved.boundByLabelMap },
+      { "bound_reach_voxels", { resolved.boundReach, resolved.boundReachThick } },
       { "seconds_total", seconds },
       { "warnings", warnings },
       { "tissues", tissues } };

@@ -96,6 +96,12 @@ ReconstructionOptions resolvedOptions(const ReconstructionOptions& options,
     // label map patches at voxel scale: holes under 10 mm stay with MLS.
     o.holeThreshold = std::max(2.0 * o.support, 10.0);
   }
+  if (o.boundReach > 0.5 || o.boundReachThick > 0.5 || o.boundReach < 0 || o.boundReachThick < 0)
+  {
+    throw std::invalid_argument("the label map's bound reaches " + std::to_string(o.boundReach) + " / " +
+                                std::to_string(o.boundReachThick) +
+                                " voxels beyond a tissue's voxels: it must lie between 0 and 0.5");
+  }
   if (o.support < coarsest)
   {
     throw std::invalid_argument("the MLS support " + std::to_string(o.support) +
@@ -103,6 +109,16 @@ ReconstructionOptions resolvedOptions(const ReconstructionOptions& options,
                                 " mm: the samples of neighbouring slices would not see each other");
   }
   return o;
+}
+
+Eigen::Vector3d boundReachPerAxis(const ReconstructionOptions& o, const ImageGeometry& grid)
+{
+  Eigen::Vector3d reach;
+  for (int d = 0; d < 3; ++d)
+  {
+    reach[d] = grid.spacing[d] > 1.5 * grid.spacing.minCoeff() ? o.boundReachThick : o.boundReach;
+  }
+  return reach;
 }
 
 } // namespace gravida

@@ -48,7 +48,8 @@ public:
     double reach,
     bool sphereFit,
     double minSupport,
-    bool bounded = false)
+    bool bounded = false,
+    const Eigen::Vector3d& boundReach = Eigen::Vector3d::Constant(0.5))
     : Labels(labels)
     , Tissues(tissues)
     , H(h)
@@ -69,6 +70,7 @@ public:
     AllFar = std::make_unique<FarFromPoints>(All, H);
     ToIndex = labels.geometry.indexToWorldMatrix().inverse();
     Bounded = bounded;
+    BoundReach = boundReach;
     RegionOf.assign(65536, static_cast<std::uint16_t>(tissues.size()));
     for (std::size_t t = 0; t < tissues.size(); ++t)
     {
@@ -292,6 +294,8 @@ private:
     std::vector<double> nearestD2;
     std::vector<std::uint32_t> nearestIndex;
     std::vector<int> touched;
+    std::vector<double> clamp;
+    std::vector<int> clamped;
   };
   static Scratch& scratch()
   {
@@ -344,24 +348,38 @@ private:
         nearestIndex[o] = k;
       }
     }
-    // With the label map's bound, q may belong only to a tissue that holds one of the 8 voxel
-    // centres around it (the background always may): a surface that keeps within half a voxel
-    // of the staircase never leaves the cells where its label meets another, so the fits may
-    // move it within those cells (between the slices too) but not grow a fin or a frill beyond
-    // them, nor carry a thin tissue across cells of the background. Forcing the label of a cell
-    // of one label on it as well gave the same atlas figures and rougher phantom surfaces
-    // (docs/reconstruction.md).
-    std::uint16_t cell[8];
-    int cellRegions = 0;
+    // The label map's bound: a tissue may reach a fraction of a voxel (BoundReach, per axis)
+    // beyond its own voxels' boxes, no farther; the background always may. There its function
+    // is at least the distance (mm) to the wall of that grown region, negative inside it, so
+    // that the fits may move a surface within the cells where its label meets another (between
+    // the slices too) but not grow a fin, a frill or a long flat end beyond them, nor carry a
+    // thin tissue across cells of the background; and a node the wall excludes a tissue from
+    // keeps a margin as small as its distance to the wall, so the contour lies at the wall
+    // instead of snapping back by a whole edge. (The bound first took the labels of the 8
+    // voxel centres of q's cell: the same on the fine axes, but one-sided on nodes that lie on
+    // a voxel plane, and a whole slice along the thick axis; figures in docs/reconstruction.md.)
+    if (z.clamp.size() != T)
+    {
+      z.clamp.assign(T, 1e300);
+    }
+    double* clampOf = z.clamp.data();
+    z.clamped.clear();
     if (Bounded)
     {
-      regionsAround(q, cell, cellRegions);
+      boundAround(q,
+        [&](std::uint16_t r, double wall)
+        {
+          if (clampOf[r] == 1e300)
+          {
+            z.clamped.push_back(r);
+          }
+          clampOf[r] = std::min(clampOf[r], wall);
+        });
     }
-    auto allowed = [&](std::size_t s)
-    {
-      return !Bounded || std::find(cell, cell + cellRegions, static_cast<std::uint16_t>(s)) !=
-                           cell + cellRegions;
-    };
+    // A tissue takes part only within h of the bound's wall (beyond it, its function would be
+    // at least h, and no tissue's function matters above h).
+    auto allowed = [&](std::size_t s) { return !Bounded || clampOf[s] < 1e300; };
+    auto bounded = [&](std::size_t s, double value) { return Bounded ? std::max(value, clampOf[s]) : value; };
     // Per tissue, only the sheet nearest to q (see MlsSurface::plane). Positions relative to q.
     // A tissue whose nearest sample is beyond the reach gets no fit here (f below): its samples
     // are skipped, and only its presence within the support counts (about half the band's nodes
@@ -414,11 +432,11 @@ private:
           const double g = u.norm();
           if (g > 1e-9)
           {
-            return u0 / g;
+            return bounded(s, u0 / g);
           }
         }
         // The plane of seed 001: f(q) = n(q).(q - c(q)), with q at the origin.
-        return -N.normalized().dot(P);
+        return bounded(s, -N.normalized().dot(P));
       }
       return here == Tissues[s].label ? -H : H;
     };
@@ -456,6 +474,10 @@ private:
       m[o] = Moments{};
       nearestD2[o] = 1e300;
     }
+    for (int o : z.clamped)
+    {
+      clampOf[o] = 1e300;
+    }
     PartitionNode node;
     if (lowest < 0)
     {
@@ -470,39 +492,54 @@ private:
     return node;
   }
 
-  // The distinct regions (tissue index, or the number of tissues for the background and for
-  // labels not reconstructed) of the 8 voxel centres around q; outside the image, background.
-  void regionsAround(const Eigen::Vector3d& q, std::uint16_t* out, int& count) const
+  // Calls visit(region, wall) for the tissues of the 27 voxels around q (the nearest voxel and
+  // its neighbours) whose grown boxes' wall is nearer than h: wall is the distance (mm, the
+  // largest over the axes along which q lies beyond the voxel's box) from q to the box grown by
+  // BoundReach voxels, negative inside it; inside the voxel's own box, -1e299 (no bound).
+  template <typename F>
+  void boundAround(const Eigen::Vector3d& q, const F& visit) const
   {
     const Eigen::Vector3d ijk = ToIndex * (q - Labels.geometry.origin);
-    int lo[3], hi[3];
+    int c[3];
     for (int d = 0; d < 3; ++d)
     {
-      lo[d] = static_cast<int>(std::floor(ijk[d]));
-      hi[d] = lo[d] + 1;
+      c[d] = static_cast<int>(std::lround(ijk[d]));
     }
-    count = 0;
     const auto& n = Labels.geometry.size;
-    for (int k = lo[2]; k <= hi[2]; ++k)
-      for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int i = lo[0]; i <= hi[0]; ++i)
+    const auto& sp = Labels.geometry.spacing;
+    for (int k = std::max(0, c[2] - 1); k <= std::min(n[2] - 1, c[2] + 1); ++k)
+      for (int j = std::max(0, c[1] - 1); j <= std::min(n[1] - 1, c[1] + 1); ++j)
+        for (int i = std::max(0, c[0] - 1); i <= std::min(n[0] - 1, c[0] + 1); ++i)
         {
-          const bool inside = i >= 0 && j >= 0 && k >= 0 && i < n[0] && j < n[1] && k < n[2];
-          const std::uint16_t r =
-            inside ? RegionOf[Labels.at(i, j, k)] : static_cast<std::uint16_t>(Tissues.size());
-          if (std::find(out, out + count, r) == out + count)
+          const std::uint16_t r = RegionOf[Labels.at(i, j, k)];
+          if (r >= Tissues.size())
           {
-            out[count++] = r;
+            continue;
+          }
+          const int v[3] = { i, j, k };
+          double wall = -1e299;
+          for (int d = 0; d < 3; ++d)
+          {
+            // Along an axis where q lies within the voxel's extent, the tissue's region goes on
+            // (or ends at another axis's wall): only the axes q lies beyond count.
+            const double beyond = std::abs(ijk[d] - v[d]) - 0.5;
+            if (beyond > 0)
+            {
+              wall = std::max(wall, (beyond - BoundReach[d]) * sp[d]);
+            }
+          }
+          if (wall < H)
+          {
+            visit(r, wall);
           }
         }
   }
 
   bool noTissueAround(const Eigen::Vector3d& q) const
   {
-    std::uint16_t cell[8];
-    int count = 0;
-    regionsAround(q, cell, count);
-    return count == 1 && cell[0] == Tissues.size();
+    bool any = false;
+    boundAround(q, [&](std::uint16_t, double) { any = true; });
+    return !any;
   }
 
 public:
@@ -526,6 +563,7 @@ private:
   std::unique_ptr<FarFromPoints> AllFar;
   Eigen::Matrix3d ToIndex;
   bool Bounded = false;
+  Eigen::Vector3d BoundReach = Eigen::Vector3d::Constant(0.5); ///< voxels beyond a tissue's own, per index axis
   std::vector<std::uint16_t> RegionOf; ///< per label value: tissue index, or the background
 };
 

@@ -208,7 +208,8 @@ std::vector<TissueSurface> reconstructTissues(const LabelMap& input,
                                  surfaceReach(labels, o),
                                  o.fit == MlsFit::Sphere,
                                  o.adaptiveSupport ? labels.geometry.spacing.maxCoeff() : 0.0,
-            o.boundByLabelMap)
+            o.boundByLabelMap,
+            boundReachPerAxis(o, labels.geometry))
                              : nullptr;
     // MLS: every tissue's mesh from one evaluation of the partition. Its time is shared out
     // in proportion to the tissues' samples.

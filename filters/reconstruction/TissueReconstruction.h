@@ -80,15 +80,23 @@ struct ReconstructionOptions
   /// are given to the tissue around them before contouring, so that no bubble or splinter where
   /// tissues meet becomes a mesh piece, nor the hole a dropped piece would leave.
   bool removePartitionPieces = true;
-  /// mls only: a point may belong only to a tissue (or the background) that holds one of the 8
-  /// voxel centres around it, so that the surfaces keep to the cells where their label meets
-  /// another (no fins or frills beyond them).
+  /// mls only: a point may belong only to a tissue (or the background) whose voxels' boxes,
+  /// grown by `boundReach` voxels (`boundReachThick` along an axis more than 1.5 x coarser than
+  /// the finest, the slices of 1 x 1 x 4 mm MRI), hold it; a tissue's function is at least the
+  /// distance to that grown region's wall, so that the surfaces keep to the cells where their
+  /// label meets another (no fins, frills or long flat ends between slices beyond them).
   bool boundByLabelMap = true;
+  double boundReach = 0.5;        ///< voxels, 0-0.5 (0.5: to the neighbouring voxel centre)
+  double boundReachThick = 0.3125; ///< voxels, 0-0.5 (at 4 mm slices: 1.25 mm beyond the face)
 };
 
 /// Fills the automatic (zero) options from the label map's spacing; throws std::invalid_argument
 /// for a support smaller than the voxel size or a negative value.
 ReconstructionOptions resolvedOptions(const ReconstructionOptions& options, const ImageGeometry& grid);
+
+/// The label map's bound per index axis (voxels): boundReachThick along an axis more than 1.5 x
+/// coarser than the finest, boundReach along the others.
+Eigen::Vector3d boundReachPerAxis(const ReconstructionOptions& o, const ImageGeometry& grid);
 
 struct TissueSurface
 {

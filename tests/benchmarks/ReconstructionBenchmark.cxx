@@ -5,7 +5,8 @@
 //   or --write-labels FILE.nrrd to write the label map measured (with --noisy, the noisy one) and stop,
 //   --fit sphere|plane, --adaptive-support, --k N and --support MM measure with those options (as
 //   `gravida reconstruct`), --keep-partition-pieces without the partition's clean-up, --unbounded
-//   without the label map's bound on the partition;
+//   without the label map's bound on the partition, --bound-reach V,T the bound's reach (voxels,
+//   fine axes and thick axis);
 //   or --floor for the least work the method asks on the whole phantom (one kD-tree and one
 //   k-nearest PCA pass over every sample) against Slicer's whole chain, timed in the same run,
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
@@ -670,6 +671,13 @@ int main(int argc, char** argv)
       chosenOptions.normalsAfterSmoothing = false;
     else if (!std::strcmp(argv[i], "--unbounded"))
       chosenOptions.boundByLabelMap = false;
+    else if (!std::strcmp(argv[i], "--bound-reach") && i + 1 < argc)
+    {
+      const std::string v = argv[++i];
+      const auto comma = v.find(',');
+      chosenOptions.boundReach = std::stod(v.substr(0, comma));
+      chosenOptions.boundReachThick = comma == std::string::npos ? chosenOptions.boundReach : std::stod(v.substr(comma + 1));
+    }
     else if (!std::strcmp(argv[i], "--keep-partition-pieces"))
       chosenOptions.removePartitionPieces = false;
     else if (!std::strcmp(argv[i], "--floor"))

@@ -257,8 +257,8 @@ TEST(TissueReconstruction, ASmallTissueBetweenTwoNeighboursKeepsItsShape)
 TEST(TissueReconstruction, AThinSlabKeepsItsVolumeWithTheAdaptiveSupport)
 {
   // A lateral ventricle: an ellipsoid of 2.5 x 18 x 6.3 mm (5 mm thin, three slices tall) of one
-  // label inside a sphere of another, at 1 x 1 x 4 mm. With the support of 6.4 mm everywhere the
-  // fit spans both walls and the slab comes out 23 % too large.
+  // label inside a sphere of another, at 1 x 1 x 4 mm. With the support of 6.4 mm everywhere and
+  // no bound the fit spans both walls and the slab comes out 23 % too large.
   const Eigen::Vector3d r(2.5, 18, 6.3);
   const LabelMap m = anisotropicMap({ 60, 60, 20 },
     [&r](const Eigen::Vector3d& p) -> LabelValue
@@ -270,8 +270,12 @@ TEST(TissueReconstruction, AThinSlabKeepsItsVolumeWithTheAdaptiveSupport)
   ASSERT_TRUE(slab.closed);
   EXPECT_EQ(slab.method, "mls");
   EXPECT_EQ(slab.components, 1u);
+  // The three slices hold 1108 mm^3 of the ellipsoid's 1187.5 (-6.7 %: one phase of Cavalieri's
+  // estimate); the mesh keeps the label map's volume and does not thicken beyond the ellipsoid.
   const double volume = 4.0 / 3.0 * std::acos(-1.0) * r.prod();
-  EXPECT_NEAR(slab.meshVolume, volume, 0.05 * volume);
+  EXPECT_NEAR(slab.labelVolume, 1108.0, 0.5);
+  EXPECT_NEAR(slab.meshVolume, slab.labelVolume, 0.03 * slab.labelVolume);
+  EXPECT_LT(slab.meshVolume, 1.02 * volume);
   // The sphere around it is as thick as the support everywhere else: its outer surface keeps
   // the full support and stays close to r = 26.
   const TissueSurface& ball = surfaceOf(s, 7);

@@ -25,7 +25,8 @@ struct Fixture : NestedSphereSamples
 {
   TissuePartition partition(bool bounded) const
   {
-    return TissuePartition(labels, samples, o.support, surfaceReach(labels, o), o.fit == MlsFit::Sphere, 0.0, bounded);
+    return TissuePartition(labels, samples, o.support, surfaceReach(labels, o), o.fit == MlsFit::Sphere, 0.0, bounded,
+      boundReachPerAxis(o, labels.geometry));
   }
   // The region index of a label (the background: the number of tissues).
   std::uint16_t regionOf(LabelValue v) const
@@ -144,6 +145,53 @@ TEST(TissuePartition, TheBoundKeepsEveryPointToALabelOfItsCellOrTheBackground)
     {
       EXPECT_GT(outside, checked / 4); // the shell 8-11.5 mm, about 60 % of the ball's volume
     }
+  }
+}
+
+TEST(TissuePartition, TheBoundEndsATissueAtItsGrownVoxelsWithAMarginThatVanishesThere)
+{
+  // The fits of a sphere of radius 10 over a map whose label 1 is the ball of radius 8: along a
+  // row of voxels and along a column of slices, label 1 must end exactly where its last voxel's
+  // box grown by the bound's reach ends (half a voxel in-plane, boundReachThick slices across
+  // them), and the margins on both sides must shrink to twice the distance to that wall, so
+  // that the contour lies at the wall (the first bound left the node beyond it to the
+  // background with a margin of 2 h, and the contour snapped back by most of an edge).
+  Fixture f;
+  f.samples.clear();
+  f.samples.emplace_back();
+  f.samples[0].label = 1;
+  for (const auto& u : gravida::testing::fibonacciSphere(6000))
+  {
+    f.samples[0].points.push_back(10.0 * u);
+    f.samples[0].normals.push_back(u);
+  }
+  f.samples[0].index = std::make_unique<PointCloudIndex>(f.samples[0].points);
+  const TissuePartition p = f.partition(true);
+  const Eigen::Vector3d reach = boundReachPerAxis(f.o, f.labels.geometry);
+  EXPECT_DOUBLE_EQ(reach[0], 0.5);
+  EXPECT_DOUBLE_EQ(reach[2], f.o.boundReachThick);
+  const auto& g = f.labels.geometry;
+  // The voxel nearest the centre, and along axis d the last voxel of label 1 from it.
+  const Eigen::Vector3d centre = g.worldToIndex(Eigen::Vector3d::Zero());
+  const int c[3] = { static_cast<int>(std::lround(centre[0])), static_cast<int>(std::lround(centre[1])),
+    static_cast<int>(std::lround(centre[2])) };
+  for (int d : { 0, 2 })
+  {
+    int idx[3] = { c[0], c[1], c[2] };
+    while (f.labels.at(idx[0], idx[1], idx[2]) == 1)
+    {
+      ++idx[d];
+    }
+    --idx[d];
+    Eigen::Vector3d last(idx[0], idx[1], idx[2]);
+    const Eigen::Vector3d wall = g.indexToWorld(last) + (0.5 + reach[d]) * g.spacing[d] * Eigen::Vector3d::Unit(d);
+    ASSERT_LT(wall.norm(), 9.0); // the fits alone put label 1 well beyond the wall
+    const PartitionNode in = p.nodeAt(wall - 0.1 * Eigen::Vector3d::Unit(d));
+    const PartitionNode out = p.nodeAt(wall + 0.1 * Eigen::Vector3d::Unit(d));
+    EXPECT_EQ(in.region, f.regionOf(1)) << "axis " << d;
+    EXPECT_EQ(out.region, f.regionOf(0)) << "axis " << d;
+    EXPECT_NEAR(in.margin, 0.2, 1e-6) << "axis " << d;
+    EXPECT_NEAR(out.margin, 0.2, 1e-6) << "axis " << d;
   }
 }
 
