@@ -28,6 +28,20 @@ struct Fixture : NestedSphereSamples
     return TissuePartition(labels, samples, o.support, surfaceReach(labels, o), o.fit == MlsFit::Sphere, 0.0, bounded,
       boundReachPerAxis(o, labels.geometry));
   }
+  // Only label 1, sampled on a sphere of this radius with radial normals (samples that disagree
+  // with the label map, whose label 1 is the ball of radius 8).
+  void onlySphereSamples(double radius)
+  {
+    samples.clear();
+    samples.emplace_back();
+    samples[0].label = 1;
+    for (const auto& u : gravida::testing::fibonacciSphere(6000))
+    {
+      samples[0].points.push_back(radius * u);
+      samples[0].normals.push_back(u);
+    }
+    samples[0].index = std::make_unique<PointCloudIndex>(samples[0].points);
+  }
   // The region index of a label (the background: the number of tissues).
   std::uint16_t regionOf(LabelValue v) const
   {
@@ -107,15 +121,7 @@ TEST(TissuePartition, TheBoundKeepsEveryPointToALabelOfItsCellOrTheBackground)
   // over a map whose label 1 is the ball of radius 8. The fits alone give label 1 out to 12 mm;
   // with the bound, no point lies in a tissue that none of its cell's 8 voxel centres holds.
   Fixture f;
-  f.samples.clear();
-  f.samples.emplace_back();
-  f.samples[0].label = 1;
-  for (const auto& u : gravida::testing::fibonacciSphere(6000))
-  {
-    f.samples[0].points.push_back(12.0 * u);
-    f.samples[0].normals.push_back(u);
-  }
-  f.samples[0].index = std::make_unique<PointCloudIndex>(f.samples[0].points);
+  f.onlySphereSamples(12.0);
   for (bool bounded : { true, false })
   {
     const TissuePartition p = f.partition(bounded);
@@ -157,15 +163,7 @@ TEST(TissuePartition, TheBoundEndsATissueAtItsGrownVoxelsWithAMarginThatVanishes
   // that the contour lies at the wall (the first bound left the node beyond it to the
   // background with a margin of 2 h, and the contour snapped back by most of an edge).
   Fixture f;
-  f.samples.clear();
-  f.samples.emplace_back();
-  f.samples[0].label = 1;
-  for (const auto& u : gravida::testing::fibonacciSphere(6000))
-  {
-    f.samples[0].points.push_back(10.0 * u);
-    f.samples[0].normals.push_back(u);
-  }
-  f.samples[0].index = std::make_unique<PointCloudIndex>(f.samples[0].points);
+  f.onlySphereSamples(10.0);
   const TissuePartition p = f.partition(true);
   const Eigen::Vector3d reach = boundReachPerAxis(f.o, f.labels.geometry);
   EXPECT_DOUBLE_EQ(reach[0], 0.5);
