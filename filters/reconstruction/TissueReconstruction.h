@@ -86,7 +86,9 @@ struct ReconstructionOptions
   /// distance to that grown region's wall, so that the surfaces keep to the cells where their
   /// label meets another (no fins, frills or long flat ends between slices beyond them).
   bool boundByLabelMap = true;
-  double boundReach = 0.5;        ///< voxels, 0-0.5 (0.5: to the neighbouring voxel centre)
+  /// voxels, 0-0.5: 0.49, just short of the neighbouring voxel centre (at 0.5 the wall falls on
+  /// the nodes of a marching grid aligned with the voxels, and the contour runs through them)
+  double boundReach = 0.49;
   double boundReachThick = 0.3125; ///< voxels, 0-0.5 (at 4 mm slices: 1.25 mm beyond the face)
 };
 

@@ -158,7 +158,7 @@ TEST(TissuePartition, TheBoundEndsATissueAtItsGrownVoxelsWithAMarginThatVanishes
 {
   // The fits of a sphere of radius 10 over a map whose label 1 is the ball of radius 8: along a
   // row of voxels and along a column of slices, label 1 must end exactly where its last voxel's
-  // box grown by the bound's reach ends (half a voxel in-plane, boundReachThick slices across
+  // box grown by the bound's reach ends (boundReach voxels in-plane, boundReachThick slices across
   // them), and the margins on both sides must shrink to twice the distance to that wall, so
   // that the contour lies at the wall (the first bound left the node beyond it to the
   // background with a margin of 2 h, and the contour snapped back by most of an edge).
@@ -166,7 +166,7 @@ TEST(TissuePartition, TheBoundEndsATissueAtItsGrownVoxelsWithAMarginThatVanishes
   f.onlySphereSamples(10.0);
   const TissuePartition p = f.partition(true);
   const Eigen::Vector3d reach = boundReachPerAxis(f.o, f.labels.geometry);
-  EXPECT_DOUBLE_EQ(reach[0], 0.5);
+  EXPECT_DOUBLE_EQ(reach[0], f.o.boundReach);
   EXPECT_DOUBLE_EQ(reach[2], f.o.boundReachThick);
   const auto& g = f.labels.geometry;
   // The voxel nearest the centre, and along axis d the last voxel of label 1 from it.
