@@ -48,8 +48,8 @@ public:
     double reach,
     bool sphereFit,
     double minSupport,
-    bool bounded = false,
-    const Eigen::Vector3d& boundReach = Eigen::Vector3d::Constant(0.5))
+    bool bounded,
+    const Eigen::Vector3d& boundReach)
     : Labels(labels)
     , Tissues(tissues)
     , H(h)
@@ -563,7 +563,7 @@ private:
   std::unique_ptr<FarFromPoints> AllFar;
   Eigen::Matrix3d ToIndex;
   bool Bounded = false;
-  Eigen::Vector3d BoundReach = Eigen::Vector3d::Constant(0.5); ///< voxels beyond a tissue's own, per index axis
+  Eigen::Vector3d BoundReach; ///< voxels beyond a tissue's own, per index axis (boundReachPerAxis)
   std::vector<std::uint16_t> RegionOf; ///< per label value: tissue index, or the background
 };
 
