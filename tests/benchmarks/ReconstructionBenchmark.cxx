@@ -507,6 +507,9 @@ int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, 
       row.label, name.c_str(), row.voxels, row.mean[0][0], row.mean[0][1], mA, sA, mA / sA, row.p95[0][0],
       row.p95[0][1], pA, psA, pA / psA, row.volErr[0], row.volErr[1], row.components, row.fineVolErr, row.thickVolErr,
       row.phaseSpread);
+    if (printWhere)
+      std::printf("#   directed p95 (average reference), mesh to anatomy / anatomy to mesh: mls %.3f / %.3f, slicer %.3f / %.3f\n",
+        avg(row.out[0]), avg(row.in[0]), avg(row.out[1]), avg(row.in[1]));
     if (std::isnan(mA) || std::isnan(sA))
     {
       for (const auto& w : row.warnings)
