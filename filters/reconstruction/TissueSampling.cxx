@@ -50,6 +50,18 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
   // the owner's whole surface, not of a patch of it (an eye touches the body, the brain and the
   // CSF: three patches of 90-555 samples alone, with k = 120, got poor normals and planes). Both
   // tissues of an interface still get the very same filtered samples.
+  //
+  //
+  // The other tissue's cloud holds the same interface as context where it continues that
+  // tissue's own surfaces (within twice the support of them, facing the same way), and projects
+  // it there too: such a sample lies at the mean of the two projections, each weighted by the
+  // share of its tissue's samples the interface is (1 / the tissue's raw count). Two tissues of a
+  // size both guide the face between them (white-matter tracts, where the smaller one's view
+  // alone rounded its end into itself: JHU's left sagittal stratum, p95 1.06 x Slicer's -> 0.99);
+  // a small organ in a large one keeps most of the say (the fetal brain in the body: the body's
+  // view of the face between them lies 1.3 mm on average from the brain's, drawn towards the
+  // body's other surfaces around it; with equal weights the brain's mean distance went 0.154 ->
+  // 0.187 mm).
   std::map<LabelValue, std::size_t> rawCount;
   for (auto& face : interfaces)
   {
@@ -79,8 +91,23 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
   {
     owned[ownerOf(interfaces[i])].push_back(i);
   }
-  // Filtered samples per interface, normals outward from its lower label.
-  std::vector<std::vector<Eigen::Vector3d>> kept(interfaces.size()), keptNormals(interfaces.size());
+  // Per interface and raw sample, the owner's projection and the other tissue's (its context),
+  // normals outward from the lower label; the owner's outlier removal decides which are kept.
+  struct View
+  {
+    std::vector<Eigen::Vector3d> point, normal;
+    std::vector<char> seen;
+  };
+  std::vector<View> ownerView(interfaces.size()), otherView(interfaces.size());
+  for (std::size_t i = 0; i < interfaces.size(); ++i)
+  {
+    for (View* v : { &ownerView[i], &otherView[i] })
+    {
+      v->point.resize(interfaces[i].samples.points.size());
+      v->normal.resize(interfaces[i].samples.points.size());
+      v->seen.assign(interfaces[i].samples.points.size(), 0);
+    }
+  }
   const double contextReach = 2.0 * o.support;
   int done = 0;
   for (const auto& [owner, mine] : owned)
@@ -88,13 +115,15 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
     reportProgress(
       progress, 0.5 * done++ / std::max<std::size_t>(1, owned.size()), "filtering samples");
     t0 = Clock::now();
-    // The owner's cloud: the samples of the interfaces it owns (tagged with the interface) and,
-    // as context (tag -1), those of its other interfaces within twice the support of them;
-    // hints outward from the owner.
+    // The owner's cloud: the samples of the interfaces it owns and, as context, those of its
+    // other interfaces within twice the support of them; hints outward from the owner. Each
+    // sample is tagged with its place in `where` (interface, raw sample), context negative
+    // (-2 - place).
     std::vector<Eigen::Vector3d> pts, hints;
     std::vector<int> tags;
+    std::vector<std::pair<std::size_t, std::size_t>> where;
     auto add = [&](std::size_t i,
-                 int tag,
+                 bool context,
                  const std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)>& take)
     {
       const InterfaceSamples& f = interfaces[i];
@@ -106,15 +135,15 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
         {
           pts.push_back(f.samples.points[j]);
           hints.push_back(hint);
-          tags.push_back(tag);
+          const int place = static_cast<int>(where.size());
+          tags.push_back(context ? -2 - place : place);
+          where.push_back({ i, j });
         }
       }
     };
     for (std::size_t i : mine)
     {
-      add(i,
-        static_cast<int>(i),
-        [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return true; });
+      add(i, false, [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return true; });
     }
     if (pts.empty())
     {
@@ -134,7 +163,7 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
         if ((f.lower == owner || f.upper == owner) && ownerOf(f) != owner)
         {
           add(i,
-            -1,
+            true,
             [&](const Eigen::Vector3d& q, const Eigen::Vector3d& hint)
             {
               if (ownFar.far(q, contextReach))
@@ -169,28 +198,22 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
     const double tFilter = since(t0);
     for (std::size_t j = 0; j < pts.size(); ++j)
     {
-      if (tags[j] >= 0)
-      {
-        const InterfaceSamples& f = interfaces[tags[j]];
-        kept[tags[j]].push_back(pts[j]);
-        keptNormals[tags[j]].push_back(
-          owner == f.lower ? normals[j] : Eigen::Vector3d(-normals[j]));
-      }
+      const bool context = tags[j] < 0;
+      const auto [i, r] = where[context ? -2 - tags[j] : tags[j]];
+      View& v = context ? otherView[i] : ownerView[i];
+      v.point[r] = pts[j];
+      v.normal[r] = owner == interfaces[i].lower ? normals[j] : Eigen::Vector3d(-normals[j]);
+      v.seen[r] = 1;
     }
     // The owner and the tissues across the interfaces it owns share the times of this cloud.
     std::vector<LabelValue> concerned;
     for (std::size_t i : mine)
     {
-      const std::size_t removed = interfaces[i].samples.points.size() - kept[i].size();
       for (LabelValue v : { interfaces[i].lower, interfaces[i].upper })
       {
-        if (surfaceOf.count(v))
+        if (surfaceOf.count(v) && std::find(concerned.begin(), concerned.end(), v) == concerned.end())
         {
-          surfaceOf[v]->outliers += removed;
-          if (std::find(concerned.begin(), concerned.end(), v) == concerned.end())
-          {
-            concerned.push_back(v);
-          }
+          concerned.push_back(v);
         }
       }
     }
@@ -198,6 +221,43 @@ std::vector<TissueSamples> filteredSamples(const LabelMap& labels,
     {
       surfaceOf[v]->secondsNormals += tNormals;
       surfaceOf[v]->secondsFiltering += tFilter;
+    }
+  }
+  // Filtered samples per interface, normals outward from its lower label: the owner's, moved
+  // towards the other tissue's view where it has one.
+  std::vector<std::vector<Eigen::Vector3d>> kept(interfaces.size()), keptNormals(interfaces.size());
+  for (std::size_t i = 0; i < interfaces.size(); ++i)
+  {
+    const InterfaceSamples& f = interfaces[i];
+    const LabelValue owner = ownerOf(f), other = owner == f.lower ? f.upper : f.lower;
+    const double wOwner = 1.0 / std::max<std::size_t>(1, rawCount[owner]);
+    const double wOther = surfaceOf.count(other) ? 1.0 / std::max<std::size_t>(1, rawCount[other]) : 0.0;
+    const View& a = ownerView[i];
+    const View& b = otherView[i];
+    for (std::size_t j = 0; j < a.seen.size(); ++j)
+    {
+      if (!a.seen[j])
+      {
+        continue; // an outlier of the owner's
+      }
+      if (b.seen[j])
+      {
+        kept[i].push_back((wOwner * a.point[j] + wOther * b.point[j]) / (wOwner + wOther));
+        keptNormals[i].push_back((wOwner * a.normal[j] + wOther * b.normal[j]).normalized());
+      }
+      else
+      {
+        kept[i].push_back(a.point[j]);
+        keptNormals[i].push_back(a.normal[j]);
+      }
+    }
+    const std::size_t removed = a.seen.size() - kept[i].size();
+    for (LabelValue v : { f.lower, f.upper })
+    {
+      if (surfaceOf.count(v))
+      {
+        surfaceOf[v]->outliers += removed;
+      }
     }
   }
   for (std::size_t i = 0; i < interfaces.size(); ++i)

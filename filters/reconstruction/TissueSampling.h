@@ -1,7 +1,8 @@
 // The samples stages of the method (seed 001, section 3.1) for every tissue at once:
 // point-normal sampling of the faces between labels (BoundarySampling), PCA normals,
 // Plane Fit Criterion outlier removal and MLS projection (MlsSurface), each interface within
-// the surface of its owner (docs/reconstruction.md, step 3).
+// the surface of its owner and, where it continues the other tissue's surfaces, of that tissue
+// too (docs/reconstruction.md, step 3).
 #pragma once
 
 #include "PointCloudIndex.h"

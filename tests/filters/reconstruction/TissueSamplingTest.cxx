@@ -94,3 +94,52 @@ TEST(TissueSampling, ATissueWithTooFewSamplesIsWarnedOfAndLeftOut)
   ASSERT_EQ(out[0].warnings.size(), 1u);
   EXPECT_NE(out[0].warnings[0].find("too few for a surface"), std::string::npos) << out[0].warnings[0];
 }
+
+TEST(TissueSampling, TheTissueOnTheOtherSideOfAFaceHelpsPlaceIt)
+{
+  // Two half-balls at 1 x 1 x 4 mm on the plane z = zf between two slices: label 1 below (radius
+  // 11 mm), label 2 above (13 mm). The face between them is the flat disc of radius 11 at z = zf.
+  // The smaller half owns it; its smoothing alone rounds the disc's rim into itself (the edge
+  // where the disc meets its cap). The upper half's bottom goes on flat beyond the rim, over the
+  // background, so its view of the disc is flat there, and it counts (weighted 11 : 13 by the
+  // halves' samples): owner alone, mean 0.205 and worst 0.655 mm off the plane; both, 0.121 and
+  // 0.397.
+  const double zf = -0.5 * 11 * 4 + 0.137 * 4 + 5.5 * 4; // the face between slices 5 and 6
+  const Eigen::Vector3d centre(0.3, -0.2, zf);
+  const LabelMap labels = anisotropicMap({ { 40, 40, 12 } },
+    [&](const Eigen::Vector3d& c) -> LabelValue
+    {
+      const double r = (c - centre).norm();
+      return c.z() < zf ? (r < 11.0 ? 1 : 0) : (r < 13.0 ? 2 : 0);
+    });
+  std::vector<TissueSurface> out;
+  for (LabelValue v : { 1, 2 })
+  {
+    TissueSurface t;
+    t.label = v;
+    t.labelVolume = std::count(labels.data.begin(), labels.data.end(), v) * labels.geometry.voxelVolume();
+    out.push_back(t);
+  }
+  const auto samples = filteredSamples(labels, out, resolvedOptions(ReconstructionOptions{}, labels.geometry), {});
+  ASSERT_EQ(samples.size(), 2u);
+  const TissueSamples& lower = samples[0].label == 1 ? samples[0] : samples[1];
+  const TissueSamples& upper = samples[0].label == 1 ? samples[1] : samples[0];
+  // The disc's samples: those the two halves share.
+  std::vector<std::size_t> nearest;
+  std::vector<double> d2;
+  double worst = 0, sum = 0;
+  std::size_t shared = 0;
+  for (const auto& p : lower.points)
+  {
+    upper.index->nearest(p, 1, nearest, d2);
+    if (!nearest.empty() && d2[0] == 0.0)
+    {
+      worst = std::max(worst, std::abs(p.z() - zf));
+      sum += std::abs(p.z() - zf);
+      ++shared;
+    }
+  }
+  ASSERT_GT(shared, 300u);
+  EXPECT_LT(sum / shared, 0.16);
+  EXPECT_LT(worst, 0.5);
+}
