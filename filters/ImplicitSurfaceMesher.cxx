@@ -1,5 +1,6 @@
 #include "ImplicitSurfaceMesher.h"
 
+#include "MeshSelfIntersection.h"
 #include "VtkMeshConversion.h"
 
 #include <Eigen/Geometry>
@@ -95,6 +96,43 @@ void restoreFoldedTriangles(TriangleMesh& mesh, const std::vector<Eigen::Vector3
       return;
     }
   }
+}
+
+/// Two sheets of the surface a little more than a grid step apart (a thin part: the placenta's
+/// rim, the brain's folds) can be projected through each other by triangles that are not
+/// neighbours, which the fold test above does not see: CGAL's self-intersection check finds
+/// them, and their corners go back to their interpolated positions (the flying-edges mesh does
+/// not cross itself), then the fold test runs again, until nothing crosses. Returns the number
+/// of crossing pairs found first.
+std::size_t restoreCrossingTriangles(TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& linear)
+{
+  std::size_t first = 0;
+  for (int pass = 0; pass < 20; ++pass)
+  {
+    const SelfIntersectionReport r = selfIntersections(mesh);
+    if (pass == 0)
+    {
+      first = r.crossingTriangles.size();
+    }
+    std::size_t restored = 0;
+    for (const auto& pair : r.crossingTriangles)
+    {
+      for (std::size_t t : pair)
+      {
+        for (int k : mesh.triangles[t])
+        {
+          restored += mesh.points[k] != linear[k] ? 1 : 0;
+          mesh.points[k] = linear[k];
+        }
+      }
+    }
+    if (restored == 0)
+    {
+      break;
+    }
+    restoreFoldedTriangles(mesh, linear);
+  }
+  return first;
 }
 } // namespace
 
@@ -244,6 +282,11 @@ TriangleMesh meshImplicitFunction(const std::function<double(const Eigen::Vector
       }
     });
     restoreFoldedTriangles(mesh, linear);
+    if (options.restoreCrossings)
+    {
+      reportProgress(progress, 0.9, "self-intersections");
+      restoreCrossingTriangles(mesh, linear);
+    }
   }
   if (signedVolume(mesh) < 0)
   {

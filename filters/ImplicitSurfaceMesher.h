@@ -2,8 +2,9 @@
 // regular grid (parallel, in a narrow band around the surface), flying edges at the zero level,
 // then Newton projection of every vertex onto the zero set, so the vertices lie on the exact
 // surface to within `tolerance`. Vertices whose projection would fold a triangle over (slivers
-// where the surface runs close to grid nodes) keep their interpolated positions, so the mesh
-// never overlaps itself there.
+// where the surface runs close to grid nodes) keep their interpolated positions; with
+// `restoreCrossings`, so do the corners of triangles that cross others (two sheets of a thin part
+// projected through each other, found by CGAL), and then the mesh never overlaps itself.
 #pragma once
 
 #include "Box3.h"
@@ -25,6 +26,11 @@ struct ImplicitMeshOptions
   /// sampled (narrow band). f must never overestimate the distance to its zero set by more.
   double lipschitz = 1.5;
   int blockSize = 8; ///< samples per block edge for the narrow-band test
+  /// After the projection, find the triangles that cross each other (CGAL's self-intersection
+  /// test) and give their corners back their interpolated positions, until none crosses. Off by
+  /// default: the test costs about 3-5 s per million triangles on one core (the 32-week
+  /// phantom's 15 truth surfaces, 3.5 M triangles: 25 -> 37 s), and only thin parts cross.
+  bool restoreCrossings = false;
   /// When set, decides instead of the Lipschitz test whether a block (centre, half-diagonal) may
   /// hold surface; skipped blocks take f at their centre, which must then have the right sign.
   std::function<bool(const Eigen::Vector3d& center, double halfDiagonal)> blockMayHoldSurface;

@@ -4,7 +4,6 @@
 #include "JsonReport.h"
 #include "IOError.h"
 #include "ImageIO.h"
-#include "ImplicitSurfaceMesher.h"
 #include "LabelTableIO.h"
 #include "LandmarkIO.h"
 #include "MeshIO.h"
@@ -49,17 +48,7 @@ void runPhantomJob(const PhantomJob& job, std::ostream& log, const ProgressCallb
     int done = 0;
     for (Tissue t : phantom.tissues())
     {
-      const Box3 box = phantom.regionBounds(t);
-      if (!box.valid())
-      {
-        continue;
-      }
-      ImplicitMeshOptions opt;
-      opt.spacing = std::clamp(box.size().maxCoeff() / 250.0, 0.12, 1.5);
-      auto f = [&](const Eigen::Vector3d& p) { return phantom.regionFunction(t, p); };
-      TriangleMesh mesh = meshImplicitFunction(f,
-        box,
-        opt,
+      TriangleMesh mesh = phantom.regionMesh(t,
         stage(0.55 + 0.4 * done / phantom.tissues().size(),
           0.55 + 0.4 * (done + 1) / phantom.tissues().size()));
       ++done;

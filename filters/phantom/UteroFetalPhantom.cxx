@@ -1,6 +1,7 @@
 #include "UteroFetalPhantom.h"
 
 #include "GrowthCurves.h"
+#include "ImplicitSurfaceMesher.h"
 
 #include <vtkSMPTools.h>
 
@@ -973,6 +974,19 @@ double UteroFetalPhantom::regionFunction(Tissue tissue, const Eigen::Vector3d& p
     g = std::max(g, -s);
   }
   return Far; // not a tissue of this phantom
+}
+
+TriangleMesh UteroFetalPhantom::regionMesh(Tissue tissue, const ProgressCallback& progress) const
+{
+  const Box3 box = regionBounds(tissue);
+  if (!box.valid())
+  {
+    return {};
+  }
+  ImplicitMeshOptions o;
+  o.spacing = std::clamp(box.size().maxCoeff() / 250.0, 0.12, 1.5);
+  o.restoreCrossings = true; // the truth of every later check must not cross itself
+  return meshImplicitFunction([&](const Eigen::Vector3d& p) { return regionFunction(tissue, p); }, box, o, progress);
 }
 
 Box3 UteroFetalPhantom::regionBounds(Tissue tissue) const

@@ -19,6 +19,7 @@
 #include "Landmarks.h"
 #include "Progress.h"
 #include "Tissue.h"
+#include "TriangleMesh.h"
 
 #include <string>
 #include <vector>
@@ -103,6 +104,11 @@ public:
   double regionFunction(Tissue tissue, const Eigen::Vector3d& lps) const;
   /// A box that holds the region of this tissue (empty box if it has none).
   Box3 regionBounds(Tissue tissue) const;
+  /// The region's exact surface as a closed mesh (the truth of `gravida phantom`): its function
+  /// contoured on a grid of 1 / 250 of its box's size (0.12-1.5 mm) and projected onto the zero
+  /// set, no triangle crossing another (ImplicitMeshOptions::restoreCrossings); empty if the
+  /// tissue has no region.
+  TriangleMesh regionMesh(Tissue tissue, const ProgressCallback& progress = {}) const;
 
   /// The modality's acquisition grid: MRI 1 x 1 x 4 mm axial, ultrasound 0.6 mm isotropic.
   ImageGeometry acquisitionGeometry() const;

@@ -71,6 +71,8 @@ SelfIntersectionReport selfIntersections(const TriangleMesh& mesh, bool asSoup)
     report.touching += touch ? 1 : 0;
     if (!touch)
     {
+      // The faces were added in the soup's order: face i is the mesh's triangle i.
+      report.crossingTriangles.push_back({ { static_cast<std::size_t>(f), static_cast<std::size_t>(g) } });
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (const auto* t : { &a, &b })
       {

@@ -6,6 +6,7 @@
 
 #include "TriangleMesh.h"
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct SelfIntersectionReport
   /// The centres of the crossing pairs (those that do not touch), the first `listed` of them.
   static constexpr std::size_t listed = 100;
   std::vector<Eigen::Vector3d> crossings;
+  /// The two triangles (indices into the mesh's) of every pair that crosses (does not touch).
+  std::vector<std::array<std::size_t, 2>> crossingTriangles;
 };
 
 /// The pairs of triangles of `mesh` that intersect each other. A mesh that is not manifold is not

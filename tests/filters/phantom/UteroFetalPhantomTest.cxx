@@ -3,6 +3,7 @@
 // enclosed volume, fluid and sac volumes by counting labelled voxels on the acquisition grid.
 #include "GrowthCurves.h"
 #include "ImplicitSurfaceMesher.h"
+#include "MeshSelfIntersection.h"
 #include "PhantomImaging.h"
 #include "UteroFetalPhantom.h"
 #include "VtkMeshConversion.h"
@@ -327,6 +328,33 @@ INSTANTIATE_TEST_SUITE_P(Phantoms, PhantomBiometry,
     Case{ 12, Modality::Ultrasound, Presentation::Cephalic, PlacentaSite::Anterior, 1 },
     Case{ 8, Modality::Ultrasound, Presentation::Breech, PlacentaSite::Posterior, 4 }),
   [](const ::testing::TestParamInfo<Case>& param) { return name(param.param); });
+
+TEST(Phantom, TruthSurfacesDoNotCrossThemselves)
+{
+  // The exact surfaces `gravida phantom` writes are the truth of every later check (`gravida
+  // check` runs CGAL's self-intersection test on the meshes of a model folder). The 32-week
+  // placenta and brain have thin parts (the placenta's rim, the brain's folds) where the
+  // projection onto the zero set carried triangles through others, which the fold test between
+  // neighbours did not see: before the crossing restore, 73 and 2 crossing pairs (CGAL).
+  const Built& b = build(Case{ 32, Modality::MRI, Presentation::Cephalic, PlacentaSite::Anterior, 1 });
+  for (Tissue t : { Tissue::Placenta, Tissue::FetalBrain })
+  {
+    const TriangleMesh m = b.phantom->regionMesh(t);
+    const MeshProperties p = computeMeshProperties(m);
+    EXPECT_TRUE(p.closed && p.manifold) << "label " << labelOf(t);
+    const SelfIntersectionReport r = selfIntersections(m);
+    EXPECT_TRUE(r.checked) << "label " << labelOf(t);
+    EXPECT_EQ(r.crossingTriangles.size(), 0u) << "label " << labelOf(t);
+    // Only corners near a crossing went back to the grid's interpolation: nearly every vertex
+    // is on the exact surface.
+    std::size_t off = 0;
+    for (const auto& q : m.points)
+    {
+      off += std::abs(b.phantom->regionFunction(t, q)) > 1e-4 ? 1 : 0;
+    }
+    EXPECT_LT(off, m.points.size() / 100) << "label " << labelOf(t) << ": " << off << " of " << m.points.size();
+  }
+}
 
 TEST(Phantom, SameSeedSameLabelsOtherSeedOtherLabels)
 {
