@@ -102,18 +102,13 @@ void restoreFoldedTriangles(TriangleMesh& mesh, const std::vector<Eigen::Vector3
 /// rim, the brain's folds) can be projected through each other by triangles that are not
 /// neighbours, which the fold test above does not see: CGAL's self-intersection check finds
 /// them, and their corners go back to their interpolated positions (the flying-edges mesh does
-/// not cross itself), then the fold test runs again, until nothing crosses. Returns the number
-/// of crossing pairs found first.
-std::size_t restoreCrossingTriangles(TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& linear)
+/// not cross itself), then the fold test runs again, until nothing crosses. Every pass restores
+/// some vertices for good, so it ends (at worst with the interpolated mesh).
+void restoreCrossingTriangles(TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& linear)
 {
-  std::size_t first = 0;
-  for (int pass = 0; pass < 20; ++pass)
+  for (;;)
   {
     const SelfIntersectionReport r = selfIntersections(mesh);
-    if (pass == 0)
-    {
-      first = r.crossingTriangles.size();
-    }
     std::size_t restored = 0;
     for (const auto& pair : r.crossingTriangles)
     {
@@ -128,11 +123,10 @@ std::size_t restoreCrossingTriangles(TriangleMesh& mesh, const std::vector<Eigen
     }
     if (restored == 0)
     {
-      break;
+      return;
     }
     restoreFoldedTriangles(mesh, linear);
   }
-  return first;
 }
 } // namespace
 
