@@ -85,6 +85,17 @@ std::vector<double> distances(const TriangleMesh& from, vtkPolyData* to)
 
 bool printWhere = false; // --where: where each mesh is farthest from the truth and back; atlases: each label's directed p95
 
+// The numbers of a comma-separated list ("3,4,7", "0.49,0.3125").
+std::vector<double> commaList(const char* text)
+{
+  std::vector<double> out;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ','))
+    out.push_back(std::stod(item));
+  return out;
+}
+
 // The 95th percentile of some distances (NAN for none).
 double percentile95(std::vector<double> x)
 {
@@ -676,10 +687,9 @@ int main(int argc, char** argv)
       chosenOptions.boundByLabelMap = false;
     else if (!std::strcmp(argv[i], "--bound-reach") && i + 1 < argc)
     {
-      const std::string v = argv[++i];
-      const auto comma = v.find(',');
-      chosenOptions.boundReach = std::stod(v.substr(0, comma));
-      chosenOptions.boundReachThick = comma == std::string::npos ? chosenOptions.boundReach : std::stod(v.substr(comma + 1));
+      const std::vector<double> v = commaList(argv[++i]);
+      chosenOptions.boundReach = v.at(0);
+      chosenOptions.boundReachThick = v.size() > 1 ? v[1] : v[0];
     }
     else if (!std::strcmp(argv[i], "--keep-partition-pieces"))
       chosenOptions.removePartitionPieces = false;
@@ -695,10 +705,8 @@ int main(int argc, char** argv)
       step = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--labels") && i + 1 < argc)
     {
-      std::stringstream list(argv[++i]);
-      std::string item;
-      while (std::getline(list, item, ','))
-        atlasLabels.push_back(static_cast<LabelValue>(std::stoi(item)));
+      for (double v : commaList(argv[++i]))
+        atlasLabels.push_back(static_cast<LabelValue>(v));
     }
     else
     {
