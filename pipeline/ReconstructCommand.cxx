@@ -33,6 +33,7 @@ void runReconstructJob(const ReconstructJob& job,
   LabelTable embedded;
   const LabelMap labels = readLabelMap(job.labels, &embedded);
   LabelTable table = defaultLabelTable();
+  bool ownTable = true; // the map's own names: given, in its header, or beside it
   if (job.labelTable)
   {
     table = readLabelTable(*job.labelTable);
@@ -44,6 +45,10 @@ void runReconstructJob(const ReconstructJob& job,
   else if (const auto beside = labelTableBeside(job.labels))
   {
     table = readLabelTable(*beside);
+  }
+  else
+  {
+    ownTable = false;
   }
   if (job.format != "vtp" && job.format != "stl" && job.format != "ply" && job.format != "obj")
   {
@@ -93,6 +98,17 @@ void runReconstructJob(const ReconstructJob& job,
       "the map holds " + std::to_string(labelCount) +
       " labels, more than the 255 a one-byte voxel model (gravida voxelize) holds; every label "
       "is reconstructed");
+  }
+  if (!ownTable)
+  {
+    // A map from elsewhere (an atlas, another tool's segmentation) would otherwise get the
+    // names of Gravida's tissues without a word: label 6 of a brain atlas written as
+    // fetal_body.vtp, which the later stages then take for the fetus.
+    warnings.push_back("no label table for " + job.labels.filename().string() +
+                       " (none given with --labels, none in its header, no .txt or .lut beside "
+                       "it): its labels are named by Gravida's own tissue table (1 " +
+                       table.nameOf(1) + ", 6 " + table.nameOf(6) +
+                       ", ...); give --labels TABLE if the map numbers other tissues");
   }
   const auto surfaces = reconstructTissues(labels, which, resolved, progress);
 

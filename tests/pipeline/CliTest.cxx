@@ -171,6 +171,8 @@ TEST(Cli, ReconstructWritesClosedMeshesAndAReport)
     const auto report = nlohmann::json::parse(std::ifstream(out / "report.json"));
     EXPECT_EQ(report["method"], method);
     EXPECT_EQ(report["fit"], "sphere");
+    // The phantom's labels.txt beside its map names the labels: nothing to warn of.
+    EXPECT_TRUE(report["warnings"].empty()) << report["warnings"];
     ASSERT_EQ(report["tissues"].size(), 2u);
     for (const auto& t : report["tissues"])
     {
@@ -244,8 +246,13 @@ TEST(Cli, ReconstructReportsHardLabelMaps)
   ASSERT_EQ(r.code, 0) << r.err;
   const auto report = nlohmann::json::parse(std::ifstream(out / "report.json"));
   ASSERT_EQ(report["tissues"].size(), 300u);
-  ASSERT_EQ(report["warnings"].size(), 1u);
+  // Two warnings of the whole map: more labels than a voxel model holds, and no label table of
+  // its own (its labels 1-22 get the names of Gravida's tissues).
+  ASSERT_EQ(report["warnings"].size(), 2u);
   EXPECT_NE(report["warnings"][0].get<std::string>().find("more than the 255"), std::string::npos);
+  EXPECT_NE(report["warnings"][1].get<std::string>().find("no label table for many-labels.nrrd"), std::string::npos)
+    << report["warnings"][1];
+  EXPECT_NE(r.out.find("warning: no label table for many-labels.nrrd"), std::string::npos) << r.out;
   auto warned = [](const nlohmann::json& t, const std::string& what)
   {
     for (const auto& w : t["warnings"])
