@@ -709,6 +709,18 @@ LoadedData loadPaths(const std::vector<fs::path>& paths, const ProgressCallback&
     data.objects.insert(data.objects.end(), m.begin(), m.end());
   }
   data.notes = plan.Notes;
+  // A NIfTI file whose two transforms disagree lies where ITK puts it, which other tools may
+  // not: said first, since the slices of such a file miss the others'.
+  for (const auto& o : data.objects)
+  {
+    if (o && (o->kind == ObjectKind::Image || o->kind == ObjectKind::Labels))
+    {
+      if (const std::string w = niftiTransformDisagreement(o->file); !w.empty())
+      {
+        data.notes.insert(data.notes.begin(), w);
+      }
+    }
+  }
   return data;
 }
 

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -419,6 +420,139 @@ void validateGeometry(const std::filesystem::path& path, const ImageGeometry& g)
   }
 }
 
+std::string niftiTransformDisagreement(const std::filesystem::path& path)
+{
+  const std::string ext = compoundExtension(path);
+  if (ext != ".nii" && ext != ".nii.gz")
+  {
+    return {};
+  }
+  unsigned char h[348];
+  gzFile gz = gzopen(path.string().c_str(), "rb"); // reads plain files as they are
+  if (!gz)
+  {
+    return {};
+  }
+  const int n = gzread(gz, h, sizeof h);
+  gzclose(gz);
+  if (n != static_cast<int>(sizeof h))
+  {
+    return {};
+  }
+  // Little- or big-endian: sizeof_hdr is 348 either way round (NIfTI-2's 540 is left alone).
+  const bool swap = !(h[0] == 92 && h[1] == 1 && h[2] == 0 && h[3] == 0);
+  if (swap && !(h[0] == 0 && h[1] == 0 && h[2] == 1 && h[3] == 92))
+  {
+    return {};
+  }
+  auto bytes = [&](int at, int size, void* out)
+  {
+    unsigned char b[4];
+    for (int i = 0; i < size; ++i)
+    {
+      b[i] = h[at + (swap ? size - 1 - i : i)];
+    }
+    std::memcpy(out, b, static_cast<std::size_t>(size));
+  };
+  auto f32 = [&](int at)
+  {
+    float v;
+    bytes(at, 4, &v);
+    return static_cast<double>(v);
+  };
+  auto i16 = [&](int at)
+  {
+    std::int16_t v;
+    bytes(at, 2, &v);
+    return static_cast<int>(v);
+  };
+  const int qformCode = i16(252), sformCode = i16(254);
+  if (qformCode <= 0 || sformCode <= 0)
+  {
+    return {};
+  }
+  // The qform (NIfTI-1 "method 2"): the rotation of the quaternion (b, c, d), the spacings, the
+  // third one's sign from qfac (pixdim[0]), and the offsets; the sform: its three rows. RAS.
+  const double b = f32(256), c = f32(260), d = f32(264);
+  const double a = std::sqrt(std::max(0.0, 1.0 - (b * b + c * c + d * d)));
+  Eigen::Matrix3d R;
+  R << a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c),
+    2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
+    2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b;
+  const double qfac = f32(76) < 0 ? -1.0 : 1.0;
+  const Eigen::Vector3d spacing(std::abs(f32(80)), std::abs(f32(84)), std::abs(f32(88)));
+  Eigen::Matrix3d Q = R * Eigen::Vector3d(spacing[0], spacing[1], qfac * spacing[2]).asDiagonal();
+  const Eigen::Vector3d qOffset(f32(268), f32(272), f32(276));
+  Eigen::Matrix3d S;
+  Eigen::Vector3d sOffset;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int col = 0; col < 3; ++col)
+    {
+      S(r, col) = f32(280 + 16 * r + 4 * col);
+    }
+    sOffset[r] = f32(280 + 16 * r + 12);
+  }
+  if (!Q.allFinite() || !S.allFinite() || !qOffset.allFinite() || !sOffset.allFinite())
+  {
+    return {};
+  }
+  const double scale = std::max(1e-6, spacing.maxCoeff());
+  if ((Q - S).cwiseAbs().maxCoeff() <= 1e-3 * scale && (qOffset - sOffset).cwiseAbs().maxCoeff() <= 1e-2)
+  {
+    return {};
+  }
+  // Each voxel axis by the anatomical direction it runs towards (RAS letters), and the first
+  // voxel's centre.
+  auto axes = [](const Eigen::Matrix3d& M)
+  {
+    std::string code;
+    for (int col = 0; col < 3; ++col)
+    {
+      int k = 0;
+      M.col(col).cwiseAbs().maxCoeff(&k);
+      code += M(k, col) >= 0 ? "RAS"[k] : "LPI"[k];
+    }
+    return code;
+  };
+  auto mm = [](const Eigen::Vector3d& v)
+  {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(1) << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
+    return o.str();
+  };
+  // Which one the reading took: the geometry ITK gave, back in RAS, against each.
+  int used = 0; // 1 the qform, 2 the sform
+  try
+  {
+    const ImageGeometry g = geometryFromImageIO(openHeader(path).GetPointer());
+    const Eigen::Matrix3d flip = Eigen::Vector3d(-1, -1, 1).asDiagonal();
+    const Eigen::Matrix3d M = flip * g.direction * g.spacing.asDiagonal();
+    const Eigen::Vector3d o = flip * g.origin;
+    auto near = [&](const Eigen::Matrix3d& X, const Eigen::Vector3d& x)
+    { return (M - X).cwiseAbs().maxCoeff() <= 1e-3 * scale && (o - x).cwiseAbs().maxCoeff() <= 1e-2; };
+    used = near(Q, qOffset) ? 1 : near(S, sOffset) ? 2 : 0;
+  }
+  catch (const std::exception&)
+  {
+    return {};
+  }
+  const std::string what = path.filename().string() +
+                           ": its qform and sform disagree (the qform orients the voxels " + axes(Q) +
+                           " with the first at " + mm(qOffset) + " mm RAS, the sform " + axes(S) +
+                           " at " + mm(sOffset) + "); ";
+  if (used == 1)
+  {
+    return what + "Gravida reads the qform, as ITK and 3D Slicer do, while FSL, nibabel and "
+                  "mricron take the sform: if the image must line up with others in the sform's "
+                  "space, make the two agree first (FSL: fslorient -copysform2qform " +
+           path.filename().string() + ")";
+  }
+  return what + (used == 2 ? "Gravida reads the sform, as FSL, nibabel and mricron do: check that "
+                             "the image lines up with the others it is shown with"
+                           : "Gravida's reading follows neither exactly");
+}
+
 ImageInfo readImageInfo(const std::filesystem::path& path)
 {
   requireReadableFile(path, true);
@@ -451,6 +585,10 @@ ImageInfo readImageInfo(const std::filesystem::path& path)
   info.dimensions = static_cast<int>(io->GetNumberOfDimensions());
   info.geometry = geometryFromImageIO(io);
   validateGeometry(path, info.geometry);
+  if (const std::string note = niftiTransformDisagreement(path); !note.empty())
+  {
+    info.warnings.push_back(note);
+  }
   return info;
 }
 

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace gravida
 {
@@ -21,9 +22,19 @@ struct ImageInfo
   int dimensions = 3;
   ImageGeometry geometry;
   std::size_t dicomFiles = 0; ///< DICOM series only
+  /// What the header says that a reader should know: a NIfTI file whose qform and sform
+  /// disagree (niftiTransformDisagreement).
+  std::vector<std::string> warnings;
 };
 
 ImageInfo readImageInfo(const std::filesystem::path& path);
+/// For a NIfTI-1 file whose header holds a qform and an sform (both codes above 0) that place
+/// its voxels differently, a sentence naming the file, what each says and which one the
+/// reading used (ITK's rule, as 3D Slicer: the qform unless the two agree or the sform is
+/// scanner-based; FSL, nibabel and mricron take the sform), and how to make them agree; empty
+/// otherwise (agreeing transforms, one of them unset, another format). The Debian mricron
+/// JHU white-matter atlas is such a file: its qform turns it upside down below the neck.
+std::string niftiTransformDisagreement(const std::filesystem::path& path);
 
 /// Reads a segmentation. Integer voxel types, or float ones holding whole numbers in 0..65535.
 /// For a .seg.nrrd the segments' names, colours and label values are returned in `segments`

@@ -56,6 +56,10 @@ void printImage(const std::filesystem::path& file, std::ostream& out,
   const Eigen::Vector3d c0 = g.indexToWorld(Eigen::Vector3d(0, 0, 0));
   const Eigen::Vector3d c1 = g.indexToWorld(Eigen::Vector3d(g.size[0] - 1, g.size[1] - 1, g.size[2] - 1));
   row(out, "extent", vec(c0.cwiseMin(c1), 2) + "  to  " + vec(c0.cwiseMax(c1), 2) + " mm (voxel centres)");
+  for (const auto& w : info.warnings)
+  {
+    row(out, "warning", w);
+  }
 
   const bool integer = info.componentType.find("float") == std::string::npos &&
     info.componentType.find("double") == std::string::npos;

@@ -99,6 +99,10 @@ void runReconstructJob(const ReconstructJob& job,
       " labels, more than the 255 a one-byte voxel model (gravida voxelize) holds; every label "
       "is reconstructed");
   }
+  if (const std::string w = niftiTransformDisagreement(job.labels); !w.empty())
+  {
+    warnings.push_back(w + "; the meshes lie where the map was read");
+  }
   if (!ownTable)
   {
     // A map from elsewhere (an atlas, another tool's segmentation) would otherwise get the

@@ -14,7 +14,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 using namespace gravida;
@@ -211,4 +214,69 @@ TEST(ImageIO, FailedWriteLeavesNothing)
   EXPECT_FALSE(fs::exists(file));
   EXPECT_THROW(writeLabelMap(scratch("no/such/folder/x.nii.gz"), labelPattern(obliqueGeometry(false), 3)), IOError);
   EXPECT_THROW(writeLabelMap(scratch("wrong.extension"), labelPattern(obliqueGeometry(false), 3)), IOError);
+}
+
+// A NIfTI header whose qform and sform place the voxels differently (the mricron atlases: the
+// JHU white-matter atlas's qform turns it upside down below the neck, Harvard-Oxford's moves it
+// 126 and 72 mm): the reader says so, and which one it used. Built from a file Gravida writes
+// (both transforms alike), its qform then flipped along the slices by hand.
+TEST(ImageIO, DisagreeingNiftiTransformsAreReported)
+{
+  ImageGeometry g;
+  g.size = { { 4, 3, 2 } };
+  g.spacing = Eigen::Vector3d(1, 1, 4);
+  g.origin = Eigen::Vector3d(10, 20, 30);
+  const fs::path agreeing = scratch("transforms-agree.nii");
+  writeLabelMap(agreeing, LabelMap(g, 1));
+  EXPECT_TRUE(niftiTransformDisagreement(agreeing).empty()) << niftiTransformDisagreement(agreeing);
+  EXPECT_TRUE(readImageInfo(agreeing).warnings.empty());
+  // Not a NIfTI file: nothing to say.
+  const fs::path nrrd = scratch("transforms.nrrd");
+  writeLabelMap(nrrd, LabelMap(g, 1));
+  EXPECT_TRUE(niftiTransformDisagreement(nrrd).empty());
+
+  std::vector<char> bytes;
+  {
+    std::ifstream in(agreeing, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 348u);
+  auto patched = [&](const std::string& name, std::int16_t sformCode)
+  {
+    std::vector<char> b = bytes;
+    float qfac;
+    std::memcpy(&qfac, &b[76], 4);
+    qfac = -qfac; // the third axis the other way: the qform's slices run downwards
+    std::memcpy(&b[76], &qfac, 4);
+    std::memcpy(&b[254], &sformCode, 2);
+    const fs::path f = scratch(name);
+    std::ofstream(f, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+    return f;
+  };
+  // An sform of a standard space (code 2) that disagrees with the qform: ITK takes the qform.
+  const fs::path aligned = patched("transforms-aligned.nii", 2);
+  const std::string w = niftiTransformDisagreement(aligned);
+  EXPECT_NE(w.find("transforms-aligned.nii: its qform and sform disagree"), std::string::npos) << w;
+  EXPECT_NE(w.find("Gravida reads the qform"), std::string::npos) << w;
+  EXPECT_NE(w.find("fslorient -copysform2qform"), std::string::npos) << w;
+  const ImageInfo info = readImageInfo(aligned);
+  ASSERT_EQ(info.warnings.size(), 1u);
+  EXPECT_EQ(info.warnings[0], w);
+  // The sform says the slices run upwards, the qform the other way: the two codes differ in the
+  // third letter only.
+  const ImageGeometry read = info.geometry;
+  EXPECT_NEAR(read.direction.col(2).dot(g.direction.col(2)), -1.0, 1e-6);
+  // A scanner sform (code 1) wins in ITK: the reading followed it.
+  const std::string scanner = niftiTransformDisagreement(patched("transforms-scanner.nii", 1));
+  EXPECT_NE(scanner.find("Gravida reads the sform"), std::string::npos) << scanner;
+
+  // The real atlas of Debian's mricron-data.
+  const fs::path atlas = "/usr/share/mricron/templates/JHU-WhiteMatter-labels-1mm.nii.gz";
+  if (fs::exists(atlas))
+  {
+    const std::string jhu = niftiTransformDisagreement(atlas);
+    EXPECT_NE(jhu.find("the qform orients the voxels RAI"), std::string::npos) << jhu;
+    EXPECT_NE(jhu.find("the sform RAS"), std::string::npos) << jhu;
+    EXPECT_NE(jhu.find("Gravida reads the qform"), std::string::npos) << jhu;
+  }
 }
