@@ -25,9 +25,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace gravida
@@ -420,30 +422,42 @@ void validateGeometry(const std::filesystem::path& path, const ImageGeometry& g)
   }
 }
 
-std::string niftiTransformDisagreement(const std::filesystem::path& path)
+namespace
+{
+// A NIfTI-1 header's two placements of its voxels, in RAS millimetres: the qform (NIfTI-1
+// "method 2": the rotation of the quaternion (b, c, d), the spacings, the third one's sign from
+// qfac (pixdim[0]), and the offsets) and the sform (its three rows), with their codes.
+struct NiftiTransforms
+{
+  int qformCode = 0, sformCode = 0;
+  Eigen::Matrix3d Q, S;
+  Eigen::Vector3d qOffset, sOffset, spacing;
+};
+
+std::optional<NiftiTransforms> readNiftiTransforms(const std::filesystem::path& path)
 {
   const std::string ext = compoundExtension(path);
   if (ext != ".nii" && ext != ".nii.gz")
   {
-    return {};
+    return std::nullopt;
   }
   unsigned char h[348];
   gzFile gz = gzopen(path.string().c_str(), "rb"); // reads plain files as they are
   if (!gz)
   {
-    return {};
+    return std::nullopt;
   }
   const int n = gzread(gz, h, sizeof h);
   gzclose(gz);
   if (n != static_cast<int>(sizeof h))
   {
-    return {};
+    return std::nullopt;
   }
   // Little- or big-endian: sizeof_hdr is 348 either way round (NIfTI-2's 540 is left alone).
   const bool swap = !(h[0] == 92 && h[1] == 1 && h[2] == 0 && h[3] == 0);
   if (swap && !(h[0] == 0 && h[1] == 0 && h[2] == 1 && h[3] == 92))
   {
-    return {};
+    return std::nullopt;
   }
   auto bytes = [&](int at, int size, void* out)
   {
@@ -466,13 +480,9 @@ std::string niftiTransformDisagreement(const std::filesystem::path& path)
     bytes(at, 2, &v);
     return static_cast<int>(v);
   };
-  const int qformCode = i16(252), sformCode = i16(254);
-  if (qformCode <= 0 || sformCode <= 0)
-  {
-    return {};
-  }
-  // The qform (NIfTI-1 "method 2"): the rotation of the quaternion (b, c, d), the spacings, the
-  // third one's sign from qfac (pixdim[0]), and the offsets; the sform: its three rows. RAS.
+  NiftiTransforms t;
+  t.qformCode = i16(252);
+  t.sformCode = i16(254);
   const double b = f32(256), c = f32(260), d = f32(264);
   const double a = std::sqrt(std::max(0.0, 1.0 - (b * b + c * c + d * d)));
   Eigen::Matrix3d R;
@@ -480,25 +490,84 @@ std::string niftiTransformDisagreement(const std::filesystem::path& path)
     2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
     2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b;
   const double qfac = f32(76) < 0 ? -1.0 : 1.0;
-  const Eigen::Vector3d spacing(std::abs(f32(80)), std::abs(f32(84)), std::abs(f32(88)));
-  Eigen::Matrix3d Q = R * Eigen::Vector3d(spacing[0], spacing[1], qfac * spacing[2]).asDiagonal();
-  const Eigen::Vector3d qOffset(f32(268), f32(272), f32(276));
-  Eigen::Matrix3d S;
-  Eigen::Vector3d sOffset;
+  t.spacing = Eigen::Vector3d(std::abs(f32(80)), std::abs(f32(84)), std::abs(f32(88)));
+  t.Q = R * Eigen::Vector3d(t.spacing[0], t.spacing[1], qfac * t.spacing[2]).asDiagonal();
+  t.qOffset = Eigen::Vector3d(f32(268), f32(272), f32(276));
   for (int r = 0; r < 3; ++r)
   {
     for (int col = 0; col < 3; ++col)
     {
-      S(r, col) = f32(280 + 16 * r + 4 * col);
+      t.S(r, col) = f32(280 + 16 * r + 4 * col);
     }
-    sOffset[r] = f32(280 + 16 * r + 12);
+    t.sOffset[r] = f32(280 + 16 * r + 12);
   }
-  if (!Q.allFinite() || !S.allFinite() || !qOffset.allFinite() || !sOffset.allFinite())
+  if (!t.Q.allFinite() || !t.S.allFinite() || !t.qOffset.allFinite() || !t.sOffset.allFinite())
+  {
+    return std::nullopt;
+  }
+  return t;
+}
+
+bool samePlacement(const Eigen::Matrix3d& A, const Eigen::Vector3d& a, const Eigen::Matrix3d& B,
+  const Eigen::Vector3d& b, double scale)
+{
+  return (A - B).cwiseAbs().maxCoeff() <= 1e-3 * scale && (a - b).cwiseAbs().maxCoeff() <= 1e-2;
+}
+
+bool sformWanted()
+{
+  const char* v = std::getenv("GRAVIDA_NIFTI_TRANSFORM");
+  return v && std::string(v) == "sform";
+}
+
+// The sform's placement in LPS, where GRAVIDA_NIFTI_TRANSFORM=sform asks for it and the header
+// has an sform of orthogonal axes (a skewed one is no geometry Gravida keeps).
+std::optional<ImageGeometry> wantedSformGeometry(const std::filesystem::path& path, const ImageGeometry& read)
+{
+  if (!sformWanted())
+  {
+    return std::nullopt;
+  }
+  const auto t = readNiftiTransforms(path);
+  if (!t || t->sformCode <= 0)
+  {
+    return std::nullopt;
+  }
+  const Eigen::Vector3d spacing = t->S.colwise().norm().transpose();
+  if (spacing.minCoeff() <= 0)
+  {
+    return std::nullopt;
+  }
+  const Eigen::Matrix3d flip = Eigen::Vector3d(-1, -1, 1).asDiagonal();
+  const Eigen::Matrix3d D = flip * t->S * spacing.cwiseInverse().asDiagonal();
+  if ((D.transpose() * D - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3)
+  {
+    return std::nullopt;
+  }
+  ImageGeometry g = read;
+  g.spacing = spacing;
+  g.direction = D;
+  g.origin = flip * t->sOffset;
+  return g;
+}
+
+// The geometry a NIfTI file is read with: ITK's, or the sform's where asked for.
+ImageGeometry placed(const std::filesystem::path& path, const ImageGeometry& read)
+{
+  const auto s = wantedSformGeometry(path, read);
+  return s ? *s : read;
+}
+} // namespace
+
+std::string niftiTransformDisagreement(const std::filesystem::path& path)
+{
+  const auto t = readNiftiTransforms(path);
+  if (!t || t->qformCode <= 0 || t->sformCode <= 0)
   {
     return {};
   }
-  const double scale = std::max(1e-6, spacing.maxCoeff());
-  if ((Q - S).cwiseAbs().maxCoeff() <= 1e-3 * scale && (qOffset - sOffset).cwiseAbs().maxCoeff() <= 1e-2)
+  const double scale = std::max(1e-6, t->spacing.maxCoeff());
+  if (samePlacement(t->Q, t->qOffset, t->S, t->sOffset, scale))
   {
     return {};
   }
@@ -521,36 +590,42 @@ std::string niftiTransformDisagreement(const std::filesystem::path& path)
     o << std::fixed << std::setprecision(1) << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
     return o.str();
   };
-  // Which one the reading took: the geometry ITK gave, back in RAS, against each.
+  // Which one the reading took: the geometry it gave, back in RAS, against each.
   int used = 0; // 1 the qform, 2 the sform
   try
   {
-    const ImageGeometry g = geometryFromImageIO(openHeader(path).GetPointer());
+    const auto io = openHeader(path);
+    const ImageGeometry g = placed(path, geometryFromImageIO(io.GetPointer()));
     const Eigen::Matrix3d flip = Eigen::Vector3d(-1, -1, 1).asDiagonal();
     const Eigen::Matrix3d M = flip * g.direction * g.spacing.asDiagonal();
     const Eigen::Vector3d o = flip * g.origin;
-    auto near = [&](const Eigen::Matrix3d& X, const Eigen::Vector3d& x)
-    { return (M - X).cwiseAbs().maxCoeff() <= 1e-3 * scale && (o - x).cwiseAbs().maxCoeff() <= 1e-2; };
-    used = near(Q, qOffset) ? 1 : near(S, sOffset) ? 2 : 0;
+    used = samePlacement(M, o, t->Q, t->qOffset, scale) ? 1
+         : samePlacement(M, o, t->S, t->sOffset, scale) ? 2
+                                                         : 0;
   }
   catch (const std::exception&)
   {
     return {};
   }
-  const std::string what = path.filename().string() +
-                           ": its qform and sform disagree (the qform orients the voxels " + axes(Q) +
-                           " with the first at " + mm(qOffset) + " mm RAS, the sform " + axes(S) +
-                           " at " + mm(sOffset) + "); ";
+  const std::string file = path.filename().string();
+  const std::string what = file + ": its qform and sform disagree (the qform orients the voxels " +
+                           axes(t->Q) + " with the first at " + mm(t->qOffset) + " mm RAS, the sform " +
+                           axes(t->S) + " at " + mm(t->sOffset) + "); ";
   if (used == 1)
   {
     return what + "Gravida reads the qform, as ITK and 3D Slicer do, while FSL, nibabel and "
                   "mricron take the sform: if the image must line up with others in the sform's "
-                  "space, make the two agree first (FSL: fslorient -copysform2qform " +
-           path.filename().string() + ")";
+                  "space, set GRAVIDA_NIFTI_TRANSFORM=sform or make the two agree first (FSL: "
+                  "fslorient -copysform2qform " + file + ")";
   }
-  return what + (used == 2 ? "Gravida reads the sform, as FSL, nibabel and mricron do: check that "
-                             "the image lines up with the others it is shown with"
-                           : "Gravida's reading follows neither exactly");
+  if (used == 2)
+  {
+    return what + (sformWanted() ? "Gravida reads the sform (GRAVIDA_NIFTI_TRANSFORM=sform), as "
+                                   "FSL, nibabel and mricron do, while ITK and 3D Slicer take the qform"
+                                 : "Gravida reads the sform, as ITK does for a scanner's sform and "
+                                   "FSL, nibabel and mricron always do");
+  }
+  return what + "Gravida's reading follows neither exactly";
 }
 
 ImageInfo readImageInfo(const std::filesystem::path& path)
@@ -583,7 +658,7 @@ ImageInfo readImageInfo(const std::filesystem::path& path)
   info.componentType = itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType());
   info.components = static_cast<int>(io->GetNumberOfComponents());
   info.dimensions = static_cast<int>(io->GetNumberOfDimensions());
-  info.geometry = geometryFromImageIO(io);
+  info.geometry = placed(path, geometryFromImageIO(io));
   validateGeometry(path, info.geometry);
   if (const std::string note = niftiTransformDisagreement(path); !note.empty())
   {
@@ -645,7 +720,7 @@ LabelMap readLabelMap(const std::filesystem::path& path, LabelTable* segments)
   // Read through a double vector image: exact for every integer type ITK labels use.
   using VecImage = itk::VectorImage<double, 3>;
   auto image = readItk<VecImage>(path, io);
-  out.geometry = geometryFromItk(image.GetPointer());
+  out.geometry = placed(path, geometryFromItk(image.GetPointer()));
   out.data.assign(out.geometry.voxelCount(), 0);
   const double* buf = image->GetBufferPointer();
   std::size_t overlaps = 0;
@@ -743,7 +818,7 @@ IntensityImage readIntensityImage(const std::filesystem::path& path)
     validateGeometry(path, geometryFromImageIO(io));
     image = readItk<FloatImage>(path, io);
   }
-  out.geometry = geometryFromItk(image.GetPointer());
+  out.geometry = placed(path, geometryFromItk(image.GetPointer()));
   validateGeometry(path, out.geometry);
   const float* buf = image->GetBufferPointer();
   out.data.assign(buf, buf + out.geometry.voxelCount());

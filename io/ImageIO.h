@@ -34,6 +34,9 @@ ImageInfo readImageInfo(const std::filesystem::path& path);
 /// scanner-based; FSL, nibabel and mricron take the sform), and how to make them agree; empty
 /// otherwise (agreeing transforms, one of them unset, another format). The Debian mricron
 /// JHU white-matter atlas is such a file: its qform turns it upside down below the neck.
+/// With GRAVIDA_NIFTI_TRANSFORM=sform in the environment, every NIfTI file with an sform of
+/// orthogonal axes is read by its sform instead (readImageInfo, readLabelMap,
+/// readIntensityImage), and the sentence says so.
 std::string niftiTransformDisagreement(const std::filesystem::path& path);
 
 /// Reads a segmentation. Integer voxel types, or float ones holding whole numbers in 0..65535.

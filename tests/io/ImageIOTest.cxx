@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -266,6 +267,20 @@ TEST(ImageIO, DisagreeingNiftiTransformsAreReported)
   // third letter only.
   const ImageGeometry read = info.geometry;
   EXPECT_NEAR(read.direction.col(2).dot(g.direction.col(2)), -1.0, 1e-6);
+  // Asked for, the sform's placement: the slices upwards as written, for the label map too.
+  ::setenv("GRAVIDA_NIFTI_TRANSFORM", "sform", 1);
+  const ImageInfo bySform = readImageInfo(aligned);
+  const LabelMap mapBySform = readLabelMap(aligned);
+  ::unsetenv("GRAVIDA_NIFTI_TRANSFORM");
+  ASSERT_EQ(bySform.warnings.size(), 1u);
+  EXPECT_NE(bySform.warnings[0].find("Gravida reads the sform (GRAVIDA_NIFTI_TRANSFORM=sform)"), std::string::npos)
+    << bySform.warnings[0];
+  for (const ImageGeometry& s : { bySform.geometry, mapBySform.geometry })
+  {
+    EXPECT_LT((s.direction - g.direction).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_LT((s.origin - g.origin).cwiseAbs().maxCoeff(), 1e-4);
+    EXPECT_LT((s.spacing - g.spacing).cwiseAbs().maxCoeff(), 1e-6);
+  }
   // A scanner sform (code 1) wins in ITK: the reading followed it.
   const std::string scanner = niftiTransformDisagreement(patched("transforms-scanner.nii", 1));
   EXPECT_NE(scanner.find("Gravida reads the sform"), std::string::npos) << scanner;
