@@ -720,6 +720,15 @@ LoadedData loadPaths(const std::vector<fs::path>& paths, const ProgressCallback&
         data.notes.insert(data.notes.begin(), w);
       }
     }
+    // A label map without names of its own takes Gravida's tissue names (labelTableFor), as
+    // gravida reconstruct does: said, since an atlas's label 6 then reads "fetal body".
+    if (o && o->kind == ObjectKind::Labels && compoundExtension(o->file) != ".seg.nrrd" &&
+        !labelTableBeside(o->file))
+    {
+      data.notes.push_back(o->file.filename().string() +
+                           ": no label table (none beside it as .txt or .lut): its labels are "
+                           "named by Gravida's tissue table");
+    }
   }
   return data;
 }

@@ -496,7 +496,15 @@ void MainWindow::addLoaded(LoadedData data)
   TheScene->add(data.objects);
   if (!data.notes.empty())
   {
-    statusBar()->showMessage(QString::fromStdString(data.notes.front()), 10000);
+    // The first note in the bar, every note in its tooltip (a long one is cut by the bar).
+    QStringList all;
+    for (const auto& n : data.notes)
+    {
+      all << QString::fromStdString(n);
+    }
+    const QString count = all.size() > 1 ? QString("%1 notes (all in the tooltip): ").arg(all.size()) : QString();
+    statusBar()->showMessage(count + all.front(), 10000);
+    statusBar()->setToolTip(all.join("\n"));
   }
 }
 
