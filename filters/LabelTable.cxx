@@ -1,5 +1,7 @@
 #include "LabelTable.h"
 
+#include <cmath>
+
 #include <algorithm>
 #include <cctype>
 
@@ -71,6 +73,19 @@ std::string LabelTable::nameOf(LabelValue value) const
 {
   const LabelEntry* e = find(value);
   return e ? e->name : "label " + std::to_string(value);
+}
+
+std::array<int, 3> distinctColour(LabelValue value)
+{
+  const double h = std::fmod(value * 137.508, 360.0) / 60.0;
+  const double x = 1 - std::abs(std::fmod(h, 2.0) - 1);
+  const std::array<double, 3> rgb = h < 1   ? std::array<double, 3>{ 1, x, 0 }
+                                    : h < 2 ? std::array<double, 3>{ x, 1, 0 }
+                                    : h < 3 ? std::array<double, 3>{ 0, 1, x }
+                                    : h < 4 ? std::array<double, 3>{ 0, x, 1 }
+                                    : h < 5 ? std::array<double, 3>{ x, 0, 1 }
+                                            : std::array<double, 3>{ 1, 0, x };
+  return { int(55 + 200 * rgb[0]), int(55 + 200 * rgb[1]), int(55 + 200 * rgb[2]) };
 }
 
 } // namespace gravida

@@ -22,6 +22,10 @@ struct LabelEntry
   bool meshVisible = true;
 };
 
+/// A colour (0..255) for a label no table names: hues a golden angle apart, so neighbouring
+/// values differ, none dark.
+std::array<int, 3> distinctColour(LabelValue value);
+
 class LabelTable
 {
 public:

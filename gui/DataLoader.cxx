@@ -597,15 +597,7 @@ LabelTable labelTableFor(const fs::path& labelFile,
       LabelEntry e;
       e.value = value;
       e.name = "label " + std::to_string(value);
-      const double h = std::fmod(value * 137.508, 360.0) / 60.0;
-      const double x = 1 - std::abs(std::fmod(h, 2.0) - 1);
-      const std::array<double, 3> rgb = h < 1   ? std::array<double, 3>{ 1, x, 0 }
-                                        : h < 2 ? std::array<double, 3>{ x, 1, 0 }
-                                        : h < 3 ? std::array<double, 3>{ 0, 1, x }
-                                        : h < 4 ? std::array<double, 3>{ 0, x, 1 }
-                                        : h < 5 ? std::array<double, 3>{ x, 0, 1 }
-                                                : std::array<double, 3>{ 1, 0, x };
-      e.rgb = { int(55 + 200 * rgb[0]), int(55 + 200 * rgb[1]), int(55 + 200 * rgb[2]) };
+      e.rgb = distinctColour(value);
       table.set(e);
     }
   }

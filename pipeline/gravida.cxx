@@ -27,6 +27,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -576,9 +578,23 @@ int main(int argc, char** argv)
         gravida::RenderItem item;
         item.mesh = keep.back();
         std::string stem = std::filesystem::path(file).stem().string();
+        std::array<int, 3> rgb{ { 0, 0, 0 } };
+        bool coloured = false;
         if (const gravida::LabelEntry* e = gravida::defaultLabelTable().findByName(stem))
         {
-          item.color = { e->rgb[0] / 255.0, e->rgb[1] / 255.0, e->rgb[2] / 255.0 };
+          rgb = e->rgb;
+          coloured = true;
+        }
+        else if (stem.rfind("label_", 0) == 0 && stem.size() > 6 &&
+                 std::all_of(stem.begin() + 6, stem.end(), [](unsigned char c) { return std::isdigit(c); }))
+        {
+          // gravida reconstruct's file for a label no table names: the workstation's colour.
+          rgb = gravida::distinctColour(static_cast<gravida::LabelValue>(std::stoul(stem.substr(6)) % 65536));
+          coloured = true;
+        }
+        if (coloured)
+        {
+          item.color = { rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0 };
         }
         item.opacity = renderOpacity;
         items.push_back(item);

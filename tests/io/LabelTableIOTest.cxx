@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -86,4 +88,24 @@ TEST(LabelTableIO, MricronAtlasNamesBesideTheAtlasAreItsTable)
   EXPECT_EQ(labelTableBeside(dir / "map.nii.gz")->filename(), "map.nii.txt");
   writeLabelTable(dir / "labels.txt", defaultLabelTable());
   EXPECT_EQ(labelTableBeside(dir / "map.nii.gz")->filename(), "labels.txt");
+}
+
+// The colour of a label no table names (the workstation's overlay, gravida render's label_N
+// meshes): bright, and far from the colours of the values next to it.
+TEST(LabelTableIO, UnnamedLabelsGetDistinctBrightColours)
+{
+  for (LabelValue v = 1; v < 300; ++v)
+  {
+    const auto a = distinctColour(v), b = distinctColour(static_cast<LabelValue>(v + 1));
+    int distance = 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_GE(a[c], 55) << v;
+      EXPECT_LE(a[c], 255) << v;
+      distance += std::abs(a[c] - b[c]);
+    }
+    EXPECT_EQ(*std::max_element(a.begin(), a.end()), 255) << "a full hue: " << v;
+    EXPECT_GT(distance, 150) << v << " and " << v + 1;
+  }
+  EXPECT_EQ(distinctColour(7), distinctColour(7));
 }
