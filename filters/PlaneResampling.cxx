@@ -111,4 +111,24 @@ void resamplePlane(const IntensityImage& image,
     });
 }
 
+LabelMap resampleOnto(const LabelMap& labels, const ImageGeometry& onto)
+{
+  LabelMap out(onto, 0);
+  PlaneGrid plane;
+  plane.u = onto.direction.col(0);
+  plane.v = onto.direction.col(1);
+  plane.du = onto.spacing[0];
+  plane.dv = onto.spacing[1];
+  plane.nu = onto.size[0];
+  plane.nv = onto.size[1];
+  std::vector<LabelValue> slice;
+  for (int k = 0; k < onto.size[2]; ++k)
+  {
+    plane.origin = onto.indexToWorld(Eigen::Vector3d(0, 0, k));
+    resamplePlane(labels, plane, slice);
+    std::copy(slice.begin(), slice.end(), out.data.begin() + static_cast<std::ptrdiff_t>(k) * static_cast<std::ptrdiff_t>(slice.size()));
+  }
+  return out;
+}
+
 } // namespace gravida

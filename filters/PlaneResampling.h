@@ -57,4 +57,10 @@ void resamplePlane(const IntensityImage& image,
   std::vector<float>& out,
   float outside = 0);
 
+/// `labels` on the voxel grid `onto` (nearest voxel at each of its voxel centres, 0 outside),
+/// slice by slice through resamplePlane: a segmentation made on another grid of the same space
+/// (an atlas of 182 x 218 x 182 voxels over a T1 of 181 x 217 x 181) drawn voxel by voxel over an
+/// image.
+LabelMap resampleOnto(const LabelMap& labels, const ImageGeometry& onto);
+
 } // namespace gravida

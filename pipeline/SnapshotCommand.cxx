@@ -4,6 +4,7 @@
 #include "IOError.h"
 #include "ImageIO.h"
 #include "LabelTableIO.h"
+#include "PlaneResampling.h"
 
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -284,9 +285,14 @@ void runSnapshot(const SnapshotJob& job)
     {
       table = embedded;
     }
+    else if (const auto beside = labelTableBeside(*job.labels))
+    {
+      table = readLabelTable(*beside); // as gravida reconstruct and the workstation find it
+    }
     if (job.image && !labels.geometry.sameGrid(image.geometry, 1e-3))
     {
-      throw IOError(*job.labels, "is not on the grid of " + job.image->string());
+      // Another grid (an atlas over a T1 of its space): onto the image's, nearest voxel.
+      labels = resampleOnto(labels, image.geometry);
     }
   }
   renderSlice(job.image ? &image : nullptr, job.labels ? &labels : nullptr, table, job.plane,

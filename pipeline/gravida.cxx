@@ -376,7 +376,7 @@ int main(int argc, char** argv)
   snap->add_option("--labels", snapLabels, "Label map (coloured overlay)");
   snap->add_option("--label-table",
     snapTable,
-    "Label table for the colours (default: the file's own or Gravida's)");
+    "Label table for the colours (default: the file's own, the .txt or .lut beside it, or Gravida's)");
   snap->add_option("--plane", sj.plane, "axial, coronal or sagittal")
     ->check(CLI::IsMember({ "axial", "coronal", "sagittal" }));
   snap->add_option("--index", sj.index, "Slice index (default: the middle)");

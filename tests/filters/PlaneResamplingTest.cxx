@@ -117,3 +117,46 @@ TEST(PlaneResampling, ObliqueGridsAreSampledInTheWorld)
     }
   EXPECT_GT(inside, 500u);
 }
+
+// A label map taken onto another grid of the same space (an atlas of 182 x 218 x 182 voxels onto
+// a T1 of 181 x 217 x 181): every voxel of the new grid holds the label of the old voxel nearest
+// its centre, found here the long way (its index in the old grid, rounded), and 0 beyond it.
+TEST(PlaneResampling, ALabelMapGoesOntoAnotherGridByTheNearestVoxel)
+{
+  ImageGeometry from;
+  from.size = { { 12, 10, 6 } };
+  from.spacing = Eigen::Vector3d(1, 1, 4);
+  from.origin = Eigen::Vector3d(-3, 2, 10);
+  LabelMap labels(from, 0);
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 12; ++i)
+        labels.at(i, j, k) = static_cast<LabelValue>(1 + (i * 7 + j * 3 + k * 11) % 13);
+  ImageGeometry onto;
+  onto.size = { { 19, 17, 31 } };
+  onto.spacing = Eigen::Vector3d(0.7, 0.8, 0.9);
+  onto.origin = Eigen::Vector3d(-4.1, 1.3, 7.7);
+  const Eigen::AngleAxisd turn(0.3, Eigen::Vector3d(1, 2, 3).normalized());
+  onto.direction = turn.toRotationMatrix();
+  const LabelMap out = resampleOnto(labels, onto);
+  ASSERT_TRUE(out.geometry.sameGrid(onto));
+  std::size_t inside = 0, outside = 0;
+  for (int k = 0; k < onto.size[2]; ++k)
+    for (int j = 0; j < onto.size[1]; ++j)
+      for (int i = 0; i < onto.size[0]; ++i)
+      {
+        const Eigen::Vector3d x = from.worldToIndex(onto.indexToWorld(Eigen::Vector3d(i, j, k)));
+        const int a = static_cast<int>(std::lround(x[0])), b = static_cast<int>(std::lround(x[1])),
+                  c = static_cast<int>(std::lround(x[2]));
+        // Centres within a thousandth of a voxel of a boundary between two voxels may go either way.
+        const Eigen::Vector3d frac = (x.array() - x.array().round()).abs();
+        if ((0.5 - frac.array()).minCoeff() < 1e-3)
+          continue;
+        const bool in = a >= 0 && b >= 0 && c >= 0 && a < from.size[0] && b < from.size[1] && c < from.size[2];
+        const LabelValue want = in ? labels.at(a, b, c) : 0;
+        ASSERT_EQ(out.at(i, j, k), want) << i << " " << j << " " << k;
+        ++(in ? inside : outside);
+      }
+  EXPECT_GT(inside, 1000u);
+  EXPECT_GT(outside, 1000u);
+}

@@ -293,6 +293,32 @@ TEST(Cli, SnapshotWritesAPictureAtTrueAspect)
   EXPECT_EQ(dims[0], info.geometry.size[0]);
   EXPECT_EQ(dims[1], 4 * info.geometry.size[2]);
   EXPECT_NE(gravidaRun("snapshot --labels " + (ph / "labels.nii.gz").string() + " --index 100000 -o " + png.string()).code, 0);
+  // Labels on another grid of the same space (half as many voxels, twice as large): taken onto
+  // the image's, the picture is the image's size.
+  const LabelMap fine = readLabelMap(ph / "labels.nii.gz");
+  ImageGeometry coarse = fine.geometry;
+  for (int d = 0; d < 3; ++d)
+  {
+    coarse.size[d] = (fine.geometry.size[d] + 1) / 2;
+    coarse.spacing[d] *= 2;
+  }
+  LabelMap half(coarse, 0);
+  for (int k = 0; k < coarse.size[2]; ++k)
+    for (int j = 0; j < coarse.size[1]; ++j)
+      for (int i = 0; i < coarse.size[0]; ++i)
+        half.at(i, j, k) = fine.at(std::min(2 * i, fine.geometry.size[0] - 1),
+          std::min(2 * j, fine.geometry.size[1] - 1), std::min(2 * k, fine.geometry.size[2] - 1));
+  const fs::path halfMap = scratch("half-labels.nii.gz");
+  writeLabelMap(halfMap, half);
+  const fs::path png2 = scratch("coronal-half.png");
+  const CliRun r2 = gravidaRun("snapshot --image " + (ph / "image.nii.gz").string() + " --labels " +
+    halfMap.string() + " --plane coronal -o " + png2.string());
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  reader->SetFileName(png2.string().c_str());
+  reader->Update();
+  reader->GetOutput()->GetDimensions(dims);
+  EXPECT_EQ(dims[0], info.geometry.size[0]);
+  EXPECT_EQ(dims[1], 4 * info.geometry.size[2]);
 }
 
 TEST(Cli, RenderDrawsTheMeshInTheMiddleOfTheView)
