@@ -615,8 +615,9 @@ std::string niftiTransformDisagreement(const std::filesystem::path& path)
   {
     return what + "Gravida reads the qform, as ITK and 3D Slicer do, while FSL, nibabel and "
                   "mricron take the sform: if the image must line up with others in the sform's "
-                  "space, set GRAVIDA_NIFTI_TRANSFORM=sform or make the two agree first (FSL: "
-                  "fslorient -copysform2qform " + file + ")";
+                  "space, set GRAVIDA_NIFTI_TRANSFORM=sform, or make the two agree in a copy "
+                  "(GRAVIDA_NIFTI_TRANSFORM=sform gravida convert " + file +
+           " COPY.nii.gz) or in the file (FSL: fslorient -copysform2qform " + file + ")";
   }
   if (used == 2)
   {

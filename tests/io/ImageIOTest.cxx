@@ -260,6 +260,7 @@ TEST(ImageIO, DisagreeingNiftiTransformsAreReported)
   EXPECT_NE(w.find("transforms-aligned.nii: its qform and sform disagree"), std::string::npos) << w;
   EXPECT_NE(w.find("Gravida reads the qform"), std::string::npos) << w;
   EXPECT_NE(w.find("fslorient -copysform2qform"), std::string::npos) << w;
+  EXPECT_NE(w.find("GRAVIDA_NIFTI_TRANSFORM=sform gravida convert transforms-aligned.nii COPY.nii.gz"), std::string::npos) << w;
   const ImageInfo info = readImageInfo(aligned);
   ASSERT_EQ(info.warnings.size(), 1u);
   EXPECT_EQ(info.warnings[0], w);
@@ -271,7 +272,11 @@ TEST(ImageIO, DisagreeingNiftiTransformsAreReported)
   ::setenv("GRAVIDA_NIFTI_TRANSFORM", "sform", 1);
   const ImageInfo bySform = readImageInfo(aligned);
   const LabelMap mapBySform = readLabelMap(aligned);
+  const fs::path copy = scratch("transforms-copy.nii.gz");
+  writeLabelMap(copy, mapBySform); // what gravida convert does with the variable set
   ::unsetenv("GRAVIDA_NIFTI_TRANSFORM");
+  EXPECT_TRUE(niftiTransformDisagreement(copy).empty()) << niftiTransformDisagreement(copy);
+  EXPECT_LT((readImageInfo(copy).geometry.direction - g.direction).cwiseAbs().maxCoeff(), 1e-6);
   ASSERT_EQ(bySform.warnings.size(), 1u);
   EXPECT_NE(bySform.warnings[0].find("Gravida reads the sform (GRAVIDA_NIFTI_TRANSFORM=sform)"), std::string::npos)
     << bySform.warnings[0];
