@@ -1,9 +1,8 @@
 #include "LabelTable.h"
 
-#include <cmath>
-
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
 namespace gravida
 {
@@ -73,6 +72,26 @@ std::string LabelTable::nameOf(LabelValue value) const
 {
   const LabelEntry* e = find(value);
   return e ? e->name : "label " + std::to_string(value);
+}
+
+std::optional<std::array<int, 3>> LabelTable::colourForName(const std::string& name) const
+{
+  if (const LabelEntry* e = findByName(name))
+  {
+    return e->rgb;
+  }
+  const std::string key = normalizedName(name);
+  const std::string prefix = "label ";
+  if (key.size() > prefix.size() && key.size() <= prefix.size() + 5 && key.compare(0, prefix.size(), prefix) == 0 &&
+      std::all_of(key.begin() + static_cast<std::ptrdiff_t>(prefix.size()), key.end(), [](unsigned char c) { return std::isdigit(c); }))
+  {
+    const unsigned long v = std::stoul(key.substr(prefix.size()));
+    if (v <= 65535)
+    {
+      return distinctColour(static_cast<LabelValue>(v));
+    }
+  }
+  return std::nullopt;
 }
 
 std::array<int, 3> distinctColour(LabelValue value)

@@ -184,6 +184,16 @@ SceneObjectPtr meshObject(const fs::path& file,
   return o;
 }
 
+// A NIfTI file whose two transforms disagree lies where it was read, which other tools may not
+// put it: said, since its slices then miss the others'.
+void noteTransforms(SceneObject& o)
+{
+  if (std::string w = niftiTransformDisagreement(o.file); !w.empty())
+  {
+    o.notes.push_back(std::move(w));
+  }
+}
+
 SceneObjectPtr imageObject(const fs::path& file, const std::string& group, std::string name)
 {
   auto o = std::make_shared<SceneObject>();
@@ -193,6 +203,7 @@ SceneObjectPtr imageObject(const fs::path& file, const std::string& group, std::
   o->file = file;
   o->image = std::make_shared<IntensityImage>(readIntensityImage(file));
   computeAutoWindow(*o);
+  noteTransforms(*o);
   return o;
 }
 
@@ -205,7 +216,13 @@ SceneObjectPtr labelObject(const fs::path& file, const std::string& group, std::
   o->file = file;
   LabelTable embedded;
   auto labels = std::make_shared<LabelMap>(readLabelMap(file, &embedded));
-  o->table = labelTableFor(file, embedded, *labels);
+  noteTransforms(*o);
+  std::string missing;
+  o->table = labelTableFor(file, embedded, *labels, &missing);
+  if (!missing.empty())
+  {
+    o->notes.push_back(missing);
+  }
   o->labels = labels;
   o->opacity = 0.4;
   return o;
@@ -263,6 +280,7 @@ SceneObjectPtr imageOrLabelObject(const fs::path& file,
   o->name = name;
   o->group = group;
   o->file = file;
+  o->notes = info.warnings; // readImageInfo's: the transforms' disagreement
   if (!whole)
   {
     o->kind = ObjectKind::Image;
@@ -276,7 +294,12 @@ SceneObjectPtr imageOrLabelObject(const fs::path& file,
     map->data.begin(),
     [](float v) { return LabelValue(v); });
   o->kind = ObjectKind::Labels;
-  o->table = labelTableFor(file, LabelTable{}, *map);
+  std::string missing;
+  o->table = labelTableFor(file, LabelTable{}, *map, &missing);
+  if (!missing.empty())
+  {
+    o->notes.push_back(missing);
+  }
   o->labels = map;
   o->opacity = 0.4;
   return o;
@@ -576,18 +599,15 @@ std::string tissuePropertyDetail(const std::string& gabriel,
 
 LabelTable labelTableFor(const fs::path& labelFile,
   const LabelTable& embedded,
-  const LabelMap& labels)
+  const LabelMap& labels,
+  std::string* missing)
 {
-  LabelTable table = defaultLabelTable();
-  std::error_code ec;
-  if (!embedded.empty())
+  LabelMapTable names = labelTableForMap(labelFile, embedded);
+  if (missing)
   {
-    table = embedded;
+    *missing = names.missing;
   }
-  else if (const auto beside = labelTableBeside(labelFile))
-  {
-    table = readLabelTable(*beside);
-  }
+  LabelTable table = std::move(names.table);
   // Values the table does not name: a name and a colour of their own (golden-angle hues).
   for (const auto& [value, count] : labelHistogram(labels))
   {
@@ -700,28 +720,15 @@ LoadedData loadPaths(const std::vector<fs::path>& paths, const ProgressCallback&
   {
     data.objects.insert(data.objects.end(), m.begin(), m.end());
   }
-  data.notes = plan.Notes;
-  // A NIfTI file whose two transforms disagree lies where ITK puts it, which other tools may
-  // not: said first, since the slices of such a file miss the others'.
+  // What reading each file found worth saying first, then the load's own notes.
   for (const auto& o : data.objects)
   {
-    if (o && (o->kind == ObjectKind::Image || o->kind == ObjectKind::Labels))
+    if (o)
     {
-      if (const std::string w = niftiTransformDisagreement(o->file); !w.empty())
-      {
-        data.notes.insert(data.notes.begin(), w);
-      }
-    }
-    // A label map without names of its own takes Gravida's tissue names (labelTableFor), as
-    // gravida reconstruct does: said, since an atlas's label 6 then reads "fetal body".
-    if (o && o->kind == ObjectKind::Labels && compoundExtension(o->file) != ".seg.nrrd" &&
-        !labelTableBeside(o->file))
-    {
-      data.notes.push_back(o->file.filename().string() +
-                           ": no label table (none beside it as .txt or .lut): its labels are "
-                           "named by Gravida's tissue table");
+      data.notes.insert(data.notes.end(), o->notes.begin(), o->notes.end());
     }
   }
+  data.notes.insert(data.notes.end(), plan.Notes.begin(), plan.Notes.end());
   return data;
 }
 

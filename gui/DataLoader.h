@@ -41,8 +41,6 @@ SceneObjectPtr makeMeshObject(const std::string& name,
   const std::string& group,
   const LabelTable* table = nullptr);
 
-/// The label table that goes with a label map file: its own (.seg.nrrd), labels.txt beside it, or
-/// the project's; labels missing from it get generated names and colours.
 /// What the status bar says after a voxel model's tissue name: "(Gabriel tissue: σ 0.5 S/m,
 /// εr 60 at 64 MHz, 1050 kg/m³)".
 std::string tissuePropertyDetail(const std::string& gabriel,
@@ -51,8 +49,12 @@ std::string tissuePropertyDetail(const std::string& gabriel,
   double frequency,
   double density);
 
+/// The label table that goes with a label map file (labelTableForMap: its own segments, the
+/// table beside it, or the project's, then said in `missing`); labels missing from it get
+/// generated names and colours.
 LabelTable labelTableFor(const std::filesystem::path& labelFile,
   const LabelTable& embedded,
-  const LabelMap& labels);
+  const LabelMap& labels,
+  std::string* missing = nullptr);
 
 } // namespace gravida

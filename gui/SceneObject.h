@@ -53,6 +53,9 @@ struct SceneObject
   std::string name;           ///< "fetal body", "image", "landmarks"
   std::string group;          ///< where it came from: a folder's name, "embedding", "phantom"
   std::filesystem::path file; ///< the file it was read from; empty when computed
+  /// What reading it found worth saying (the status bar's notes on opening): a NIfTI header's
+  /// two transforms disagreeing, a label map named by Gravida's table for want of its own.
+  std::vector<std::string> notes;
   bool visible = true;
   std::array<double, 3> color{ { 0.8, 0.8, 0.8 } }; ///< 0..1
   double opacity = 1.0;

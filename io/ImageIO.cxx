@@ -559,15 +559,19 @@ ImageGeometry placed(const std::filesystem::path& path, const ImageGeometry& rea
 }
 } // namespace
 
-std::string niftiTransformDisagreement(const std::filesystem::path& path)
+namespace
 {
-  const auto t = readNiftiTransforms(path);
-  if (!t || t->qformCode <= 0 || t->sformCode <= 0)
+// The sentence for `path`, whose header holds `t` and which was read with the geometry `read`
+// (LPS).
+std::string transformDisagreement(const std::filesystem::path& path, const NiftiTransforms& t,
+  const ImageGeometry& read)
+{
+  if (t.qformCode <= 0 || t.sformCode <= 0)
   {
     return {};
   }
-  const double scale = std::max(1e-6, t->spacing.maxCoeff());
-  if (samePlacement(t->Q, t->qOffset, t->S, t->sOffset, scale))
+  const double scale = std::max(1e-6, t.spacing.maxCoeff());
+  if (samePlacement(t.Q, t.qOffset, t.S, t.sOffset, scale))
   {
     return {};
   }
@@ -590,27 +594,17 @@ std::string niftiTransformDisagreement(const std::filesystem::path& path)
     o << std::fixed << std::setprecision(1) << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
     return o.str();
   };
-  // Which one the reading took: the geometry it gave, back in RAS, against each.
-  int used = 0; // 1 the qform, 2 the sform
-  try
-  {
-    const auto io = openHeader(path);
-    const ImageGeometry g = placed(path, geometryFromImageIO(io.GetPointer()));
-    const Eigen::Matrix3d flip = Eigen::Vector3d(-1, -1, 1).asDiagonal();
-    const Eigen::Matrix3d M = flip * g.direction * g.spacing.asDiagonal();
-    const Eigen::Vector3d o = flip * g.origin;
-    used = samePlacement(M, o, t->Q, t->qOffset, scale) ? 1
-         : samePlacement(M, o, t->S, t->sOffset, scale) ? 2
-                                                         : 0;
-  }
-  catch (const std::exception&)
-  {
-    return {};
-  }
+  // Which one the reading took: its geometry, back in RAS, against each.
+  const Eigen::Matrix3d flip = Eigen::Vector3d(-1, -1, 1).asDiagonal();
+  const Eigen::Matrix3d M = flip * read.direction * read.spacing.asDiagonal();
+  const Eigen::Vector3d o = flip * read.origin;
+  const int used = samePlacement(M, o, t.Q, t.qOffset, scale) ? 1 // the qform
+                   : samePlacement(M, o, t.S, t.sOffset, scale) ? 2 // the sform
+                                                                   : 0;
   const std::string file = path.filename().string();
   const std::string what = file + ": its qform and sform disagree (the qform orients the voxels " +
-                           axes(t->Q) + " with the first at " + mm(t->qOffset) + " mm RAS, the sform " +
-                           axes(t->S) + " at " + mm(t->sOffset) + "); ";
+                           axes(t.Q) + " with the first at " + mm(t.qOffset) + " mm RAS, the sform " +
+                           axes(t.S) + " at " + mm(t.sOffset) + "); ";
   if (used == 1)
   {
     return what + "Gravida reads the qform, as ITK and 3D Slicer do, while FSL, nibabel and "
@@ -627,6 +621,24 @@ std::string niftiTransformDisagreement(const std::filesystem::path& path)
                                    "FSL, nibabel and mricron always do");
   }
   return what + "Gravida's reading follows neither exactly";
+}
+} // namespace
+
+std::string niftiTransformDisagreement(const std::filesystem::path& path)
+{
+  const auto t = readNiftiTransforms(path);
+  if (!t || t->qformCode <= 0 || t->sformCode <= 0)
+  {
+    return {};
+  }
+  try
+  {
+    return transformDisagreement(path, *t, placed(path, geometryFromImageIO(openHeader(path).GetPointer())));
+  }
+  catch (const std::exception&)
+  {
+    return {}; // the header cannot be read: the reading itself says so
+  }
 }
 
 ImageInfo readImageInfo(const std::filesystem::path& path)
@@ -661,9 +673,12 @@ ImageInfo readImageInfo(const std::filesystem::path& path)
   info.dimensions = static_cast<int>(io->GetNumberOfDimensions());
   info.geometry = placed(path, geometryFromImageIO(io));
   validateGeometry(path, info.geometry);
-  if (const std::string note = niftiTransformDisagreement(path); !note.empty())
+  if (const auto t = readNiftiTransforms(path))
   {
-    info.warnings.push_back(note);
+    if (std::string note = transformDisagreement(path, *t, info.geometry); !note.empty())
+    {
+      info.warnings.push_back(std::move(note));
+    }
   }
   return info;
 }

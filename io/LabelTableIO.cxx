@@ -197,6 +197,30 @@ std::optional<std::filesystem::path> labelTableBeside(const std::filesystem::pat
   return std::nullopt;
 }
 
+LabelMapTable labelTableForMap(const std::filesystem::path& labelMap,
+  const LabelTable& embedded,
+  const std::optional<std::filesystem::path>& given)
+{
+  if (given)
+  {
+    return { readLabelTable(*given), {} };
+  }
+  if (!embedded.empty())
+  {
+    return { embedded, {} };
+  }
+  if (const auto beside = labelTableBeside(labelMap))
+  {
+    return { readLabelTable(*beside), {} };
+  }
+  const LabelTable& own = defaultLabelTable();
+  return { own,
+    "no label table for " + labelMap.filename().string() +
+      " (none given, none in its header, no labels.txt or " + labelMap.filename().string() +
+      ".txt beside it): its labels are named by Gravida's tissue table (1 " + own.nameOf(1) +
+      ", 6 " + own.nameOf(6) + ", ...)" };
+}
+
 LabelTable readLabelTable(const std::filesystem::path& path)
 {
   requireReadableFile(path);

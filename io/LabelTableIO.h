@@ -25,6 +25,22 @@ LabelTable readLabelTable(const std::filesystem::path& path);
 /// or FILE.nii.txt for FILE.nii.gz (MRIcron's atlases); none when there is none.
 std::optional<std::filesystem::path> labelTableBeside(const std::filesystem::path& labelMap);
 
+/// The names of a label map's labels and where they came from.
+struct LabelMapTable
+{
+  LabelTable table;
+  /// Empty when the map has a table of its own; else a sentence naming the file and saying that
+  /// its labels take Gravida's tissue names (an atlas's label 6 then reads "fetal body").
+  std::string missing;
+};
+/// The table for the label map `labelMap`: `given` (a table file the user named), else the map's
+/// own segments (`embedded`, a .seg.nrrd's), else labelTableBeside, else Gravida's own
+/// (defaultLabelTable), said in `missing`. gravida reconstruct and snapshot and the workstation
+/// all choose so.
+LabelMapTable labelTableForMap(const std::filesystem::path& labelMap,
+  const LabelTable& embedded,
+  const std::optional<std::filesystem::path>& given = std::nullopt);
+
 /// Parses text; `source` names it in errors.
 LabelTable parseLabelTable(std::istream& in, const std::string& source);
 

@@ -32,24 +32,8 @@ void runReconstructJob(const ReconstructJob& job,
   const auto t0 = std::chrono::steady_clock::now();
   LabelTable embedded;
   const LabelMap labels = readLabelMap(job.labels, &embedded);
-  LabelTable table = defaultLabelTable();
-  bool ownTable = true; // the map's own names: given, in its header, or beside it
-  if (job.labelTable)
-  {
-    table = readLabelTable(*job.labelTable);
-  }
-  else if (!embedded.empty())
-  {
-    table = embedded;
-  }
-  else if (const auto beside = labelTableBeside(job.labels))
-  {
-    table = readLabelTable(*beside);
-  }
-  else
-  {
-    ownTable = false;
-  }
+  const LabelMapTable names = labelTableForMap(job.labels, embedded, job.labelTable);
+  const LabelTable& table = names.table;
   if (job.format != "vtp" && job.format != "stl" && job.format != "ply" && job.format != "obj")
   {
     throw std::invalid_argument("format '" + job.format + "' is not vtp, stl, ply or obj");
@@ -103,16 +87,12 @@ void runReconstructJob(const ReconstructJob& job,
   {
     warnings.push_back(w + "; the meshes lie where the map was read");
   }
-  if (!ownTable)
+  if (!names.missing.empty())
   {
     // A map from elsewhere (an atlas, another tool's segmentation) would otherwise get the
     // names of Gravida's tissues without a word: label 6 of a brain atlas written as
     // fetal_body.vtp, which the later stages then take for the fetus.
-    warnings.push_back("no label table for " + job.labels.filename().string() +
-                       " (none given with --labels, none in its header, no .txt or .lut beside "
-                       "it): its labels are named by Gravida's own tissue table (1 " +
-                       table.nameOf(1) + ", 6 " + table.nameOf(6) +
-                       ", ...); give --labels TABLE if the map numbers other tissues");
+    warnings.push_back(names.missing + "; give --labels TABLE if the map numbers other tissues");
   }
   const auto surfaces = reconstructTissues(labels, which, resolved, progress);
 

@@ -277,18 +277,7 @@ void runSnapshot(const SnapshotJob& job)
   {
     LabelTable embedded;
     labels = readLabelMap(*job.labels, &embedded);
-    if (job.labelTable)
-    {
-      table = readLabelTable(*job.labelTable);
-    }
-    else if (!embedded.empty())
-    {
-      table = embedded;
-    }
-    else if (const auto beside = labelTableBeside(*job.labels))
-    {
-      table = readLabelTable(*beside); // as gravida reconstruct and the workstation find it
-    }
+    table = labelTableForMap(*job.labels, embedded, job.labelTable).table;
     if (job.image && !labels.geometry.sameGrid(image.geometry, 1e-3))
     {
       // Another grid (an atlas over a T1 of its space): onto the image's, nearest voxel.

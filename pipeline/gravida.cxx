@@ -27,8 +27,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
-#include <cctype>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -376,7 +374,7 @@ int main(int argc, char** argv)
   snap->add_option("--labels", snapLabels, "Label map (coloured overlay)");
   snap->add_option("--label-table",
     snapTable,
-    "Label table for the colours (default: the file's own, the .txt or .lut beside it, or Gravida's)");
+    "Label table for the colours (default: the file's own, labels.txt or FILE.txt beside it, or Gravida's)");
   snap->add_option("--plane", sj.plane, "axial, coronal or sagittal")
     ->check(CLI::IsMember({ "axial", "coronal", "sagittal" }));
   snap->add_option("--index", sj.index, "Slice index (default: the middle)");
@@ -578,23 +576,9 @@ int main(int argc, char** argv)
         gravida::RenderItem item;
         item.mesh = keep.back();
         std::string stem = std::filesystem::path(file).stem().string();
-        std::array<int, 3> rgb{ { 0, 0, 0 } };
-        bool coloured = false;
-        if (const gravida::LabelEntry* e = gravida::defaultLabelTable().findByName(stem))
+        if (const auto rgb = gravida::defaultLabelTable().colourForName(stem))
         {
-          rgb = e->rgb;
-          coloured = true;
-        }
-        else if (stem.rfind("label_", 0) == 0 && stem.size() > 6 &&
-                 std::all_of(stem.begin() + 6, stem.end(), [](unsigned char c) { return std::isdigit(c); }))
-        {
-          // gravida reconstruct's file for a label no table names: the workstation's colour.
-          rgb = gravida::distinctColour(static_cast<gravida::LabelValue>(std::stoul(stem.substr(6)) % 65536));
-          coloured = true;
-        }
-        if (coloured)
-        {
-          item.color = { rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0 };
+          item.color = { (*rgb)[0] / 255.0, (*rgb)[1] / 255.0, (*rgb)[2] / 255.0 };
         }
         item.opacity = renderOpacity;
         items.push_back(item);

@@ -224,7 +224,7 @@ TEST(DataLoader, APhantomFolderAndSingleFiles)
   EXPECT_EQ(files.objects[0]->table.nameOf(9), "spine") << "named from the project's table";
   // ... and said so, as gravida reconstruct says it; the phantom's map has its labels.txt.
   ASSERT_EQ(files.notes.size(), 1u);
-  EXPECT_NE(files.notes[0].find("anatomy.nrrd: no label table"), std::string::npos) << files.notes[0];
+  EXPECT_NE(files.notes[0].find("no label table for anatomy.nrrd"), std::string::npos) << files.notes[0];
   EXPECT_TRUE(d.notes.empty()) << d.notes.front();
   EXPECT_EQ(files.objects[1]->kind, ObjectKind::Image);
   EXPECT_EQ(files.objects[2]->kind, ObjectKind::Mesh);

@@ -108,4 +108,38 @@ TEST(LabelTableIO, UnnamedLabelsGetDistinctBrightColours)
     EXPECT_GT(distance, 150) << v << " and " << v + 1;
   }
   EXPECT_EQ(distinctColour(7), distinctColour(7));
+  // By name: a tissue's entry; "label N" (a file stem label_N) the colour of N; nothing else.
+  const LabelTable& t = defaultLabelTable();
+  EXPECT_EQ(t.colourForName("fetal_body"), t.findByName("fetal body")->rgb);
+  EXPECT_EQ(t.colourForName("label_16"), distinctColour(16));
+  EXPECT_EQ(t.colourForName("label 16"), distinctColour(16));
+  EXPECT_FALSE(t.colourForName("label_99999").has_value());
+  EXPECT_FALSE(t.colourForName("label_").has_value());
+  EXPECT_FALSE(t.colourForName("frontal pole").has_value());
+}
+
+// The table of a label map: the one given, its own segments, the one beside it, else Gravida's,
+// said.
+TEST(LabelTableIO, ALabelMapsTableIsGivenItsOwnBesideItOrGravidasSaid)
+{
+  const auto dir = gravida::testing::scratchPath("labeltable", "for-map");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto map = dir / "atlas.nii.gz";
+  const LabelMapTable none = labelTableForMap(map, LabelTable{});
+  EXPECT_EQ(none.table.nameOf(6), "fetal body");
+  EXPECT_NE(none.missing.find("no label table for atlas.nii.gz"), std::string::npos) << none.missing;
+  std::ofstream(dir / "atlas.nii.txt") << "6 Frontal_Pole\n";
+  const LabelMapTable beside = labelTableForMap(map, LabelTable{});
+  EXPECT_EQ(beside.table.nameOf(6), "Frontal Pole");
+  EXPECT_TRUE(beside.missing.empty());
+  LabelEntry e;
+  e.value = 6;
+  e.name = "own segment";
+  const LabelMapTable own = labelTableForMap(map, LabelTable({ e }));
+  EXPECT_EQ(own.table.nameOf(6), "own segment");
+  std::ofstream(dir / "given.txt") << "6 Given\n";
+  const LabelMapTable given = labelTableForMap(map, LabelTable({ e }), dir / "given.txt");
+  EXPECT_EQ(given.table.nameOf(6), "Given");
+  EXPECT_TRUE(given.missing.empty());
 }
