@@ -207,7 +207,10 @@ SceneObjectPtr imageObject(const fs::path& file, const std::string& group, std::
   return o;
 }
 
-SceneObjectPtr labelObject(const fs::path& file, const std::string& group, std::string name)
+SceneObjectPtr labelObject(const fs::path& file,
+  const std::string& group,
+  std::string name,
+  const std::optional<fs::path>& table = std::nullopt)
 {
   auto o = std::make_shared<SceneObject>();
   o->kind = ObjectKind::Labels;
@@ -218,7 +221,7 @@ SceneObjectPtr labelObject(const fs::path& file, const std::string& group, std::
   auto labels = std::make_shared<LabelMap>(readLabelMap(file, &embedded));
   noteTransforms(*o);
   std::string missing;
-  o->table = labelTableFor(file, embedded, *labels, &missing);
+  o->table = labelTableFor(file, embedded, *labels, &missing, table);
   if (!missing.empty())
   {
     o->notes.push_back(missing);
@@ -375,10 +378,18 @@ void planReconstructFolder(LoadPlan& plan, const fs::path& dir)
       throw IOError(dir / "report.json", std::string("is not valid JSON: ") + e.what());
     }
   }
+  // The names reconstruct gave the meshes (labels.txt: the table it was given or found); a
+  // folder without one was named by Gravida's table, or comes from before it kept its table.
+  std::optional<fs::path> kept;
+  if (fs::exists(dir / "labels.txt", ec))
+  {
+    kept = dir / "labels.txt";
+    table = std::make_shared<LabelTable>(readLabelTable(*kept));
+  }
   if (!input.empty() && fs::exists(input, ec))
   {
-    plan.add([input, group] { return labelObject(input, group, "labels"); });
-    if (const auto beside = labelTableBeside(input))
+    plan.add([input, group, kept] { return labelObject(input, group, "labels", kept); });
+    if (const auto beside = labelTableBeside(input); beside && !kept)
     {
       table = std::make_shared<LabelTable>(readLabelTable(*beside));
     }
@@ -600,9 +611,10 @@ std::string tissuePropertyDetail(const std::string& gabriel,
 LabelTable labelTableFor(const fs::path& labelFile,
   const LabelTable& embedded,
   const LabelMap& labels,
-  std::string* missing)
+  std::string* missing,
+  const std::optional<fs::path>& given)
 {
-  LabelMapTable names = labelTableForMap(labelFile, embedded);
+  LabelMapTable names = labelTableForMap(labelFile, embedded, given);
   if (missing)
   {
     *missing = names.missing;

@@ -19,6 +19,7 @@
 #include "SceneObject.h"
 
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 namespace gravida
@@ -49,12 +50,13 @@ std::string tissuePropertyDetail(const std::string& gabriel,
   double frequency,
   double density);
 
-/// The label table that goes with a label map file (labelTableForMap: its own segments, the
-/// table beside it, or the project's, then said in `missing`); labels missing from it get
+/// The label table that goes with a label map file (labelTableForMap: `given`, its own segments,
+/// the table beside it, or the project's, then said in `missing`); labels missing from it get
 /// generated names and colours.
 LabelTable labelTableFor(const std::filesystem::path& labelFile,
   const LabelTable& embedded,
   const LabelMap& labels,
-  std::string* missing = nullptr);
+  std::string* missing = nullptr,
+  const std::optional<std::filesystem::path>& given = std::nullopt);
 
 } // namespace gravida

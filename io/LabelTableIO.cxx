@@ -203,22 +203,23 @@ LabelMapTable labelTableForMap(const std::filesystem::path& labelMap,
 {
   if (given)
   {
-    return { readLabelTable(*given), {} };
+    return { readLabelTable(*given), {}, *given };
   }
   if (!embedded.empty())
   {
-    return { embedded, {} };
+    return { embedded, {}, labelMap };
   }
   if (const auto beside = labelTableBeside(labelMap))
   {
-    return { readLabelTable(*beside), {} };
+    return { readLabelTable(*beside), {}, *beside };
   }
   const LabelTable& own = defaultLabelTable();
   return { own,
     "no label table for " + labelMap.filename().string() +
       " (none given, none in its header, no labels.txt or " + labelMap.filename().string() +
       ".txt beside it): its labels are named by Gravida's tissue table (1 " + own.nameOf(1) +
-      ", 6 " + own.nameOf(6) + ", ...)" };
+      ", 6 " + own.nameOf(6) + ", ...)",
+    {} };
 }
 
 LabelTable readLabelTable(const std::filesystem::path& path)

@@ -32,6 +32,9 @@ struct LabelMapTable
   /// Empty when the map has a table of its own; else a sentence naming the file and saying that
   /// its labels take Gravida's tissue names (an atlas's label 6 then reads "fetal body").
   std::string missing;
+  /// Where the names came from: the table file read (given or beside the map), the map itself
+  /// (its own segments), or empty for Gravida's own.
+  std::filesystem::path source;
 };
 /// The table for the label map `labelMap`: `given` (a table file the user named), else the map's
 /// own segments (`embedded`, a .seg.nrrd's), else labelTableBeside, else Gravida's own

@@ -65,9 +65,17 @@ void runReconstructJob(const ReconstructJob& job,
   requireOutputFolder(job.outputFolder);
   const ReconstructionOptions resolved = resolvedOptions(job.options, labels.geometry);
   std::size_t labelCount = 0;
+  // The names of the map's labels as they were chosen, kept in the folder (labels.txt) so that
+  // whoever opens it later (the workstation, a moved copy) names the meshes the same way, even
+  // when the table was given on the command line; none when Gravida's own names were taken.
+  LabelTable present;
   for (const auto& [v, count] : labelHistogram(labels))
   {
     labelCount += v != 0 && count > 0 ? 1 : 0;
+    if (const LabelEntry* e = table.find(v); e && count > 0)
+    {
+      present.set(*e);
+    }
   }
   if (labelCount == 0)
   {
@@ -147,8 +155,16 @@ void runReconstructJob(const ReconstructJob& job,
       }
       tissues.push_back(t);
     }
+    const bool keepTable = names.missing.empty() && !present.empty();
+    if (keepTable)
+    {
+      writeLabelTable(staging / "labels.txt", present, LabelTableFormat::ItkSnap);
+    }
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json doc = { { "input", job.labels.string() },
+      { "label_table",
+        names.source.empty() ? nlohmann::json(nullptr) : nlohmann::json(names.source.string()) },
+      { "label_table_file", keepTable ? nlohmann::json("labels.txt") : nlohmann::json(nullptr) },
       { "method", toString(resolved.method) },
       { "resolution_mm", resolved.resolution },
       { "fit", toString(resolved.fit) },

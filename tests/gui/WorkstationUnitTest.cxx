@@ -5,7 +5,10 @@
 
 #include "DataLoader.h"
 #include "IOError.h"
+#include "ImageIO.h"
+#include "LabelTableIO.h"
 #include "ModelFolder.h"
+#include "ReconstructCommand.h"
 #include "SphericalWomanModel.h"
 #include "VoxelizeCommand.h"
 #include "SliceComposer.h"
@@ -15,6 +18,8 @@
 #include <vtkPolyData.h>
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <sstream>
@@ -240,6 +245,76 @@ TEST(DataLoader, APhantomFolderAndSingleFiles)
   {
     EXPECT_NE(std::string(e.what()).find("truncated.nii.gz"), std::string::npos) << e.what();
   }
+}
+
+TEST(DataLoader, AReconstructFolderKeepsTheNamesItWasMadeWith)
+{
+  // A map from elsewhere (no table beside it) reconstructed with a table named on the command
+  // line: the folder keeps that table (labels.txt, and report.json says where it came from), so
+  // the workstation opening it later names the map and the meshes as reconstruct did, not by
+  // Gravida's tissue table.
+  const fs::path atlasDir = scratch("recon-atlas"), tables = scratch("recon-tables");
+  fs::remove_all(atlasDir);
+  fs::remove_all(tables);
+  fs::create_directories(atlasDir);
+  fs::create_directories(tables);
+  ImageGeometry g;
+  g.size = { 16, 14, 12 };
+  LabelMap map(g, 0);
+  for (int k = 3; k < 9; ++k)
+    for (int j = 3; j < 11; ++j)
+      for (int i = 3; i < 13; ++i)
+        map.at(i, j, k) = i < 8 ? 6 : 9;
+  writeLabelMap(atlasDir / "atlas.nii.gz", map);
+  std::ofstream(tables / "names.txt") << "6 Frontal_Pole\n9 Insular_Cortex\n";
+  ReconstructJob job;
+  job.labels = atlasDir / "atlas.nii.gz";
+  job.labelTable = tables / "names.txt";
+  job.options.method = ReconstructionMethod::Slicer;
+  job.outputFolder = scratch("recon-named");
+  fs::remove_all(job.outputFolder);
+  std::ostringstream log;
+  runReconstructJob(job, log);
+  ASSERT_TRUE(fs::exists(job.outputFolder / "Frontal_Pole.vtp")) << log.str();
+  const auto report = nlohmann::json::parse(std::ifstream(job.outputFolder / "report.json"));
+  EXPECT_EQ(report["label_table"], (tables / "names.txt").string());
+  EXPECT_EQ(report["label_table_file"], "labels.txt");
+  EXPECT_EQ(readLabelTable(job.outputFolder / "labels.txt").nameOf(9), "Insular Cortex");
+  const LabelTable given = readLabelTable(tables / "names.txt");
+  const LoadedData d = loadPaths({ job.outputFolder });
+  EXPECT_TRUE(d.notes.empty()) << d.notes.front();
+  int maps = 0, meshes = 0;
+  for (const auto& o : d.objects)
+  {
+    if (o->kind == ObjectKind::Labels)
+    {
+      ++maps;
+      EXPECT_EQ(o->table.nameOf(6), "Frontal Pole");
+      EXPECT_EQ(o->table.nameOf(9), "Insular Cortex");
+    }
+    if (o->kind == ObjectKind::Mesh)
+    {
+      ++meshes;
+      const LabelEntry* e = given.findByName(o->name);
+      ASSERT_NE(e, nullptr) << o->name;
+      EXPECT_NEAR(o->color[0], e->rgb[0] / 255.0, 1e-9) << o->name;
+    }
+  }
+  EXPECT_EQ(maps, 1);
+  EXPECT_EQ(meshes, 2);
+
+  // Without a table: Gravida's names, no labels.txt in the folder, and the workstation says so.
+  job.labelTable.reset();
+  job.outputFolder = scratch("recon-unnamed");
+  fs::remove_all(job.outputFolder);
+  runReconstructJob(job, log);
+  EXPECT_FALSE(fs::exists(job.outputFolder / "labels.txt"));
+  const auto bare = nlohmann::json::parse(std::ifstream(job.outputFolder / "report.json"));
+  EXPECT_TRUE(bare["label_table"].is_null());
+  EXPECT_TRUE(bare["label_table_file"].is_null());
+  const LoadedData u = loadPaths({ job.outputFolder });
+  ASSERT_EQ(u.notes.size(), 1u);
+  EXPECT_NE(u.notes[0].find("no label table for atlas.nii.gz"), std::string::npos) << u.notes[0];
 }
 
 TEST(DataLoader, AVoxelModelFolderWithItsTissuePropertiesAndItsModel)

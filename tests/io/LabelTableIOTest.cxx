@@ -129,17 +129,21 @@ TEST(LabelTableIO, ALabelMapsTableIsGivenItsOwnBesideItOrGravidasSaid)
   const LabelMapTable none = labelTableForMap(map, LabelTable{});
   EXPECT_EQ(none.table.nameOf(6), "fetal body");
   EXPECT_NE(none.missing.find("no label table for atlas.nii.gz"), std::string::npos) << none.missing;
+  EXPECT_TRUE(none.source.empty());
   std::ofstream(dir / "atlas.nii.txt") << "6 Frontal_Pole\n";
   const LabelMapTable beside = labelTableForMap(map, LabelTable{});
   EXPECT_EQ(beside.table.nameOf(6), "Frontal Pole");
   EXPECT_TRUE(beside.missing.empty());
+  EXPECT_EQ(beside.source, dir / "atlas.nii.txt");
   LabelEntry e;
   e.value = 6;
   e.name = "own segment";
   const LabelMapTable own = labelTableForMap(map, LabelTable({ e }));
   EXPECT_EQ(own.table.nameOf(6), "own segment");
+  EXPECT_EQ(own.source, map);
   std::ofstream(dir / "given.txt") << "6 Given\n";
   const LabelMapTable given = labelTableForMap(map, LabelTable({ e }), dir / "given.txt");
   EXPECT_EQ(given.table.nameOf(6), "Given");
   EXPECT_TRUE(given.missing.empty());
+  EXPECT_EQ(given.source, dir / "given.txt");
 }
