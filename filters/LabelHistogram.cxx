@@ -1,5 +1,8 @@
 #include "LabelHistogram.h"
 
+#include <cmath>
+#include <sstream>
+
 namespace gravida
 {
 
@@ -19,6 +22,57 @@ std::vector<std::pair<LabelValue, std::size_t>> labelHistogram(const LabelMap& l
     }
   }
   return out;
+}
+
+double neighbourDisagreement(const LabelMap& labels)
+{
+  const auto& n = labels.geometry.size;
+  const std::size_t stride[3] = { 1,
+    static_cast<std::size_t>(n[0]),
+    static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1]) };
+  std::size_t pairs = 0, differing = 0;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+      {
+        const std::size_t at = i + stride[1] * j + stride[2] * k;
+        const LabelValue v = labels.data[at];
+        const bool inside[3] = { i + 1 < n[0], j + 1 < n[1], k + 1 < n[2] };
+        for (int a = 0; a < 3; ++a)
+        {
+          if (!inside[a])
+          {
+            continue;
+          }
+          const LabelValue w = labels.data[at + stride[a]];
+          if (v != 0 || w != 0)
+          {
+            ++pairs;
+            differing += v != w ? 1 : 0;
+          }
+        }
+      }
+  return pairs ? static_cast<double>(differing) / static_cast<double>(pairs) : 0.0;
+}
+
+std::string intensityImageReason(const LabelMap& labels, const std::string& source)
+{
+  const std::size_t values = labelHistogram(labels).size();
+  if (values <= 16)
+  {
+    return {};
+  }
+  const double share = neighbourDisagreement(labels);
+  if (share <= IntensityImageDisagreement)
+  {
+    return {};
+  }
+  std::ostringstream s;
+  s << source << ": looks like an intensity image, not a label map: its " << values
+    << " values differ between " << std::lround(100.0 * share)
+    << " % of neighbouring voxels, where a segmentation's labels hold over most of them (9-20 % "
+       "differ on real atlases); give the label map (segmentation) of the image instead";
+  return s.str();
 }
 
 } // namespace gravida

@@ -31,7 +31,6 @@
 #include <iomanip>
 #include <map>
 #include <mutex>
-#include <set>
 #include <sstream>
 #include <thread>
 
@@ -264,7 +263,6 @@ SceneObjectPtr imageOrLabelObject(const fs::path& file,
     return imageObject(file, group, name);
   }
   auto image = std::make_shared<IntensityImage>(readIntensityImage(file));
-  std::set<float> values;
   bool whole = true;
   for (float v : image->data)
   {
@@ -273,11 +271,18 @@ SceneObjectPtr imageOrLabelObject(const fs::path& file,
       whole = false;
       break;
     }
-    if (values.insert(v).second && values.size() > 64)
-    {
-      whole = false;
-      break;
-    }
+  }
+  std::shared_ptr<LabelMap> map;
+  if (whole)
+  {
+    // Whole numbers: a label map unless its values change between most neighbours, as an
+    // image's do (the 249 grey values of ch2's T1; an atlas of 116 or 384 labels is a map).
+    map = std::make_shared<LabelMap>(image->geometry);
+    std::transform(image->data.begin(),
+      image->data.end(),
+      map->data.begin(),
+      [](float v) { return LabelValue(v); });
+    whole = intensityImageReason(*map, file.string()).empty();
   }
   auto o = std::make_shared<SceneObject>();
   o->name = name;
@@ -291,11 +296,6 @@ SceneObjectPtr imageOrLabelObject(const fs::path& file,
     computeAutoWindow(*o);
     return o;
   }
-  auto map = std::make_shared<LabelMap>(image->geometry);
-  std::transform(image->data.begin(),
-    image->data.end(),
-    map->data.begin(),
-    [](float v) { return LabelValue(v); });
   o->kind = ObjectKind::Labels;
   std::string missing;
   o->table = labelTableFor(file, LabelTable{}, *map, &missing);

@@ -11,7 +11,8 @@
 //   - single files: images and label maps (NIfTI, NRRD, .seg.nrrd, MetaImage), meshes (VTP, STL,
 //     PLY, OBJ), landmarks (.mrk.json, .fcsv).
 // An image file is a label map when it is a .seg.nrrd, its name says so (label, seg, mask), or
-// it holds whole numbers of at most 64 distinct values; otherwise an intensity image.
+// it holds whole numbers that hold over most neighbouring voxels (intensityImageReason: at most
+// 16 values, or at most 60 % of neighbours differing); otherwise an intensity image.
 // Files are read in parallel.
 #pragma once
 

@@ -3,6 +3,7 @@
 #include "FileFormat.h"
 #include "IOError.h"
 #include "ImageIO.h"
+#include "LabelHistogram.h"
 #include "LabelTableIO.h"
 #include "LandmarkIO.h"
 #include "MeshIO.h"
@@ -80,31 +81,36 @@ void printImage(const std::filesystem::path& file, std::ostream& out,
   }
   LabelTable embedded;
   const LabelMap labels = readLabelMap(file, &embedded);
-  LabelTable table;
-  std::string tableSource;
-  if (tablePath)
+  if (const std::string why = seg ? std::string() : intensityImageReason(labels, file.filename().string());
+      !why.empty())
   {
-    table = readLabelTable(*tablePath);
-    tableSource = tablePath->string();
-  }
-  else if (!embedded.empty())
-  {
-    table = embedded;
-    tableSource = "segments in the file";
-  }
-  else
-  {
-    const auto sibling = file.parent_path() / "labels.txt";
-    std::error_code ec;
-    if (std::filesystem::exists(sibling, ec))
+    // Whole numbers that change from voxel to voxel (a T1 of 0-255): an image, as the workstation
+    // reads it and as gravida reconstruct refuses it.
+    const auto [mn, mx] = std::minmax_element(labels.data.begin(), labels.data.end());
+    double sum = 0;
+    for (LabelValue v : labels.data)
     {
-      table = readLabelTable(sibling);
-      tableSource = sibling.string();
+      sum += v;
     }
+    std::ostringstream s;
+    s << *mn << " .. " << *mx << ", mean " << sum / labels.data.size();
+    row(out, "intensities", s.str());
+    row(out, "note", why.substr(why.find(": ") + 2));
+    return;
+  }
+  // The names gravida reconstruct, snapshot and the workstation give its labels.
+  const LabelMapTable names = labelTableForMap(file, embedded, tablePath);
+  const LabelTable& table = names.table;
+  const std::string tableSource = names.source.empty() ? "Gravida's tissue table"
+                                  : names.source == file ? "segments in the file"
+                                                         : names.source.string();
+  if (!names.missing.empty())
+  {
+    row(out, "warning", names.missing);
   }
   const auto hist = labelHistogram(labels);
   const std::size_t present = std::count_if(hist.begin(), hist.end(), [](const auto& p) { return p.first != 0; });
-  row(out, "labels", std::to_string(present) + " present" + (tableSource.empty() ? "" : ", names from " + tableSource));
+  row(out, "labels", std::to_string(present) + " present, names from " + tableSource);
   out << "  " << std::right << std::setw(6) << "value" << std::setw(12) << "voxels" << std::setw(16) << "volume (mL)"
       << "  name\n";
   for (const auto& [value, count] : hist)
@@ -116,7 +122,7 @@ void printImage(const std::filesystem::path& file, std::ostream& out,
     const LabelEntry* e = table.find(value);
     out << "  " << std::setw(6) << value << std::setw(12) << count << std::setw(16) << std::fixed
         << std::setprecision(3) << count * g.voxelVolume() / 1000.0 << "  "
-        << (e ? e->name : std::string(table.empty() ? "" : "(not in the table)")) << "\n";
+        << (e ? e->name : std::string("(not in the table)")) << "\n";
   }
 }
 

@@ -4,6 +4,7 @@
 #include "IOError.h"
 #include "ImageIO.h"
 #include "JsonReport.h"
+#include "LabelHistogram.h"
 #include "LabelTableIO.h"
 #include "MeshIO.h"
 #include "PhantomCommand.h"
@@ -82,6 +83,12 @@ void runReconstructJob(const ReconstructJob& job,
     throw std::invalid_argument(
       job.labels.string() +
       " holds no label but the background (0): there is nothing to reconstruct");
+  }
+  // An image given for its segmentation (a T1 of whole numbers reads as 249 labels) would
+  // otherwise be meshed label by label for many minutes.
+  if (const std::string why = intensityImageReason(labels, job.labels.string()); !why.empty())
+  {
+    throw std::invalid_argument(why);
   }
   std::vector<std::string> warnings;
   if (labelCount > 255)

@@ -1,4 +1,5 @@
-// The kD-tree wrapper against brute force, and the label histogram against counting by hand.
+// The kD-tree wrapper against brute force, and the label histogram against counting by hand;
+// the neighbours' disagreement against its closed form.
 #include "LabelHistogram.h"
 #include "PointCloudIndex.h"
 
@@ -115,4 +116,45 @@ TEST(LabelHistogram, CountsEveryLabel)
   EXPECT_EQ(h[0], (std::pair<LabelValue, std::size_t>(0, 21)));
   EXPECT_EQ(h[1], (std::pair<LabelValue, std::size_t>(3, 2)));
   EXPECT_EQ(h[2], (std::pair<LabelValue, std::size_t>(700, 1)));
+}
+
+TEST(LabelHistogram, NeighbourDisagreementTellsALabelMapFromAnImage)
+{
+  // A box of a x b x c voxels of one label inside background: of the pairs with a voxel of the
+  // box, those across its 2 (bc + ac + ab) faces differ, the (a-1)bc + a(b-1)c + ab(c-1) inside
+  // it agree.
+  ImageGeometry g;
+  g.size = { { 20, 16, 12 } };
+  LabelMap box(g, 0);
+  const int a = 9, b = 7, c = 5;
+  for (int k = 3; k < 3 + c; ++k)
+    for (int j = 4; j < 4 + b; ++j)
+      for (int i = 2; i < 2 + a; ++i)
+        box.at(i, j, k) = 5;
+  const double faces = 2.0 * (b * c + a * c + a * b);
+  const double inside = (a - 1.0) * b * c + a * (b - 1.0) * c + a * b * (c - 1.0);
+  EXPECT_NEAR(neighbourDisagreement(box), faces / (faces + inside), 1e-12);
+  EXPECT_TRUE(intensityImageReason(box, "box.nrrd").empty());
+  EXPECT_EQ(neighbourDisagreement(LabelMap(g, 0)), 0.0);
+  // Independent values 1..200 at every voxel (an image's noise): two neighbours agree with
+  // probability 1/200.
+  LabelMap noise(g, 0);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> value(1, 200);
+  for (auto& v : noise.data)
+  {
+    v = static_cast<LabelValue>(value(rng));
+  }
+  EXPECT_NEAR(neighbourDisagreement(noise), 1.0 - 1.0 / 200.0, 0.003);
+  const std::string why = intensityImageReason(noise, "t1.nii.gz");
+  EXPECT_NE(why.find("t1.nii.gz: looks like an intensity image"), std::string::npos) << why;
+  EXPECT_NE(why.find("its 200 values differ between "), std::string::npos) << why;
+  // Few values are a label map however they lie (a checkerboard of two labels: all differ).
+  LabelMap checker(g, 0);
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+        checker.at(i, j, k) = static_cast<LabelValue>(1 + (i + j + k) % 2);
+  EXPECT_EQ(neighbourDisagreement(checker), 1.0);
+  EXPECT_TRUE(intensityImageReason(checker, "checker.nrrd").empty());
 }

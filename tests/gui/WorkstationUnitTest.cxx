@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <random>
 #include <sstream>
 
 using namespace gravida;
@@ -234,6 +235,24 @@ TEST(DataLoader, APhantomFolderAndSingleFiles)
   EXPECT_EQ(files.objects[1]->kind, ObjectKind::Image);
   EXPECT_EQ(files.objects[2]->kind, ObjectKind::Mesh);
   EXPECT_EQ(files.objects[3]->landmarks.size(), 3u);
+  // Whole numbers both: 120 labels in blocks are a map (an atlas's, which the rule of at most
+  // 64 values took for an image), 200 grey values changing from voxel to voxel an image (a T1).
+  LabelMap atlas(p.grid, 0), grey(p.grid, 0);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> level(1, 200);
+  for (int k = 0; k < p.grid.size[2]; ++k)
+    for (int j = 0; j < p.grid.size[1]; ++j)
+      for (int i = 0; i < p.grid.size[0]; ++i)
+      {
+        atlas.at(i, j, k) = static_cast<LabelValue>(1 + (i / 4 + 5 * (j / 4) + 25 * (k / 4)) % 120);
+        grey.at(i, j, k) = static_cast<LabelValue>(level(rng));
+      }
+  writeLabelMap(scratch("atlas.nrrd"), atlas);
+  writeLabelMap(scratch("t1.nrrd"), grey);
+  const LoadedData whole = loadPaths({ scratch("atlas.nrrd"), scratch("t1.nrrd") });
+  ASSERT_EQ(whole.objects.size(), 2u);
+  EXPECT_EQ(whole.objects[0]->kind, ObjectKind::Labels);
+  EXPECT_EQ(whole.objects[1]->kind, ObjectKind::Image);
 
   // A file that cannot be read: its name in the sentence.
   try

@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -54,6 +55,46 @@ TEST(Cli, InfoOnEveryBadFileFailsWithTheFileNamed)
     EXPECT_EQ(r.err.rfind("gravida: error: " + e.path().string() + ": ", 0), 0u) << name << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << name << " printed a partial report";
   }
+}
+
+TEST(Cli, InfoTellsAnImageFromALabelMapAndNamesLabelsAsReconstructDoes)
+{
+  // Whole numbers that change from voxel to voxel: an image (its intensities, and why), as the
+  // workstation reads it and reconstruct refuses it; a map beside its FILE.nii.txt (MRIcron's
+  // atlases): the names from there, as reconstruct names its meshes.
+  ImageGeometry g;
+  g.size = { 24, 20, 10 };
+  LabelMap grey(g, 0);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> level(1, 200);
+  for (auto& v : grey.data)
+  {
+    v = static_cast<LabelValue>(level(rng));
+  }
+  const fs::path greyFile = scratch("info-grey.nii.gz");
+  writeLabelMap(greyFile, grey);
+  const CliRun image = gravidaRun("info " + greyFile.string());
+  ASSERT_EQ(image.code, 0) << image.err;
+  EXPECT_NE(image.out.find("intensities"), std::string::npos) << image.out;
+  EXPECT_NE(image.out.find("looks like an intensity image"), std::string::npos) << image.out;
+  EXPECT_EQ(image.out.find("present"), std::string::npos) << image.out;
+  const fs::path dir = scratch("info-atlas");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  LabelMap atlas(g, 0);
+  for (int i = 2; i < 10; ++i)
+    atlas.at(i, 5, 5) = 3;
+  writeLabelMap(dir / "atlas.nii.gz", atlas);
+  const CliRun bare = gravidaRun("info " + (dir / "atlas.nii.gz").string());
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  EXPECT_NE(bare.out.find("names from Gravida's tissue table"), std::string::npos) << bare.out;
+  EXPECT_NE(bare.out.find("warning         no label table for atlas.nii.gz"), std::string::npos) << bare.out;
+  std::ofstream(dir / "atlas.nii.txt") << "3 Genu_of_corpus_callosum\n";
+  const CliRun named = gravidaRun("info " + (dir / "atlas.nii.gz").string());
+  ASSERT_EQ(named.code, 0) << named.err;
+  EXPECT_NE(named.out.find("names from " + (dir / "atlas.nii.txt").string()), std::string::npos) << named.out;
+  EXPECT_NE(named.out.find("Genu of corpus callosum"), std::string::npos) << named.out;
+  EXPECT_EQ(named.out.find("no label table"), std::string::npos) << named.out;
 }
 
 TEST(Cli, UsageErrorsExitNonZero)
@@ -230,6 +271,31 @@ TEST(Cli, ReconstructReportsHardLabelMaps)
   EXPECT_EQ(empty.code, 1);
   EXPECT_NE(empty.err.find("holds no label but the background"), std::string::npos) << empty.err;
   EXPECT_FALSE(fs::exists(never));
+  // An intensity image of whole numbers given for the labels (a T1's grey values, independent
+  // from voxel to voxel here): an error that says so, not 200 tissues meshed one by one.
+  LabelMap grey(g, 0);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> level(1, 200);
+  for (auto& v : grey.data)
+  {
+    v = static_cast<LabelValue>(level(rng));
+  }
+  const fs::path greyMap = scratch("t1-grey.nrrd");
+  writeLabelMap(greyMap, grey);
+  const CliRun image = gravidaRun("reconstruct " + greyMap.string() + " -o " + never.string());
+  EXPECT_EQ(image.code, 1);
+  EXPECT_NE(image.err.find("t1-grey.nrrd: looks like an intensity image, not a label map"), std::string::npos)
+    << image.err;
+  EXPECT_FALSE(fs::exists(never));
+  // The same with the real ch2 T1 of mricron-data (249 values, unsigned char).
+  const fs::path ch2 = "/usr/share/mricron/templates/ch2.nii.gz";
+  if (fs::exists(ch2))
+  {
+    const CliRun t1 = gravidaRun("reconstruct " + ch2.string() + " -o " + never.string());
+    EXPECT_EQ(t1.code, 1);
+    EXPECT_NE(t1.err.find("looks like an intensity image"), std::string::npos) << t1.err;
+    EXPECT_FALSE(fs::exists(never));
+  }
   // 300 labels (blocks of 6 x 6 x 3 voxels), the first one on the image border, none of them
   // above 20 in the default table: every one reconstructed, with the warnings in the report.
   LabelMap many(g, 0);
