@@ -13,7 +13,7 @@ std::string normalizedName(const std::string& s)
   std::string out;
   for (char c : s)
   {
-    if (c == '_' || c == ' ' || c == '-')
+    if (c == '_' || c == ' ' || c == '-' || c == '/') // '/' too: file stems have '_' for it
     {
       out.push_back(' ');
     }

@@ -222,6 +222,21 @@ LabelMapTable labelTableForMap(const std::filesystem::path& labelMap,
     {} };
 }
 
+std::optional<std::array<int, 3>> meshColour(const std::filesystem::path& meshFile)
+{
+  const std::string stem = meshFile.stem().string();
+  std::error_code ec;
+  const auto beside = meshFile.parent_path() / "labels.txt";
+  if (std::filesystem::is_regular_file(beside, ec))
+  {
+    if (const auto rgb = readLabelTable(beside).colourForName(stem))
+    {
+      return rgb;
+    }
+  }
+  return defaultLabelTable().colourForName(stem);
+}
+
 LabelTable readLabelTable(const std::filesystem::path& path)
 {
   requireReadableFile(path);

@@ -3,6 +3,7 @@
 
 #include "LabelTable.h"
 
+#include <array>
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
@@ -43,6 +44,12 @@ struct LabelMapTable
 LabelMapTable labelTableForMap(const std::filesystem::path& labelMap,
   const LabelTable& embedded,
   const std::optional<std::filesystem::path>& given = std::nullopt);
+
+/// The colour of a mesh file by its name (its stem, as gravida reconstruct writes it from the
+/// label's name): from the labels.txt of its folder when that names it (gravida reconstruct and
+/// phantom keep the table they named their meshes by), else from Gravida's table; none when
+/// neither names it.
+std::optional<std::array<int, 3>> meshColour(const std::filesystem::path& meshFile);
 
 /// Parses text; `source` names it in errors.
 LabelTable parseLabelTable(std::istream& in, const std::string& source);

@@ -391,7 +391,7 @@ int main(int argc, char** argv)
   render
     ->add_option("MESHES",
       renderMeshes,
-      "Meshes; named like a tissue (amniotic_fluid.vtp) they take its colour")
+      "Meshes; named like a tissue (amniotic_fluid.vtp), or like a label of the labels.txt beside them (gravida reconstruct keeps one), they take its colour")
     ->required();
   render->add_option("--views", renderViews, "anterior, left, right, superior, oblique");
   render->add_option("--opacity", renderOpacity, "Opacity of every mesh")
@@ -575,8 +575,7 @@ int main(int argc, char** argv)
         keep.push_back(gravida::readPolyData(file));
         gravida::RenderItem item;
         item.mesh = keep.back();
-        std::string stem = std::filesystem::path(file).stem().string();
-        if (const auto rgb = gravida::defaultLabelTable().colourForName(stem))
+        if (const auto rgb = gravida::meshColour(file))
         {
           item.color = { (*rgb)[0] / 255.0, (*rgb)[1] / 255.0, (*rgb)[2] / 255.0 };
         }

@@ -118,6 +118,27 @@ TEST(LabelTableIO, UnnamedLabelsGetDistinctBrightColours)
   EXPECT_FALSE(t.colourForName("frontal pole").has_value());
 }
 
+// A mesh's colour by its file name: the labels.txt of its folder (reconstruct keeps the table it
+// named the meshes by), else Gravida's table. A name with '/' (JHU's "Fornix (cres) / Stria
+// terminalis") is written with '_' for it and still found.
+TEST(LabelTableIO, AMeshTakesTheColourOfTheTableBesideIt)
+{
+  const auto dir = gravida::testing::scratchPath("labeltable", "mesh-colour");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "named");
+  LabelEntry fornix;
+  fornix.value = 39;
+  fornix.name = "Fornix (cres) / Stria terminalis";
+  fornix.rgb = { 10, 20, 30 };
+  writeLabelTable(dir / "named" / "labels.txt", LabelTable({ fornix }), LabelTableFormat::ItkSnap);
+  EXPECT_EQ(meshColour(dir / "named" / "Fornix_(cres)___Stria_terminalis.vtp"), fornix.rgb);
+  const LabelTable& own = defaultLabelTable();
+  EXPECT_EQ(meshColour(dir / "named" / "fetal_body.vtp"), own.findByName("fetal body")->rgb);
+  EXPECT_EQ(meshColour(dir / "placenta.vtp"), own.findByName("placenta")->rgb);
+  EXPECT_FALSE(meshColour(dir / "Fornix_(cres)___Stria_terminalis.vtp").has_value());
+  EXPECT_EQ(LabelTable({ fornix }).findByName("Fornix_(cres)___Stria_terminalis")->value, 39);
+}
+
 // The table of a label map: the one given, its own segments, the one beside it, else Gravida's,
 // said.
 TEST(LabelTableIO, ALabelMapsTableIsGivenItsOwnBesideItOrGravidasSaid)
