@@ -65,38 +65,47 @@ void printImage(const std::filesystem::path& file, std::ostream& out,
   const bool integer = info.componentType.find("float") == std::string::npos &&
     info.componentType.find("double") == std::string::npos;
   const bool seg = compoundExtension(file) == ".seg.nrrd";
-  if (!integer && !seg)
-  {
-    const IntensityImage img = readIntensityImage(file);
-    const auto [mn, mx] = std::minmax_element(img.data.begin(), img.data.end());
-    double sum = 0;
-    for (float v : img.data)
-    {
-      sum += v;
-    }
-    std::ostringstream s;
-    s << *mn << " .. " << *mx << ", mean " << sum / img.data.size();
-    row(out, "intensities", s.str());
-    return;
-  }
   LabelTable embedded;
-  const LabelMap labels = readLabelMap(file, &embedded);
-  if (const std::string why = seg ? std::string() : intensityImageReason(labels, file.filename().string());
-      !why.empty())
+  LabelMap labels;
+  if (seg)
   {
-    // Whole numbers that change from voxel to voxel (a T1 of 0-255): an image, as the workstation
-    // reads it and as gravida reconstruct refuses it.
-    const auto [mn, mx] = std::minmax_element(labels.data.begin(), labels.data.end());
-    double sum = 0;
-    for (LabelValue v : labels.data)
+    labels = readLabelMap(file, &embedded);
+  }
+  else
+  {
+    // An image unless it holds whole numbers 0..65535 that mostly agree with their neighbours
+    // (intensityImageReason): a float image, a CT in signed Hounsfield units, a T1 of 0-255, as
+    // the workstation reads them and gravida reconstruct refuses them.
+    const IntensityImage img = readIntensityImage(file);
+    bool whole = integer;
+    for (std::size_t i = 0; whole && i < img.data.size(); ++i)
     {
-      sum += v;
+      whole = img.data[i] >= 0 && img.data[i] <= 65535;
     }
-    std::ostringstream s;
-    s << *mn << " .. " << *mx << ", mean " << sum / labels.data.size();
-    row(out, "intensities", s.str());
-    row(out, "note", why.substr(why.find(": ") + 2));
-    return;
+    std::string why;
+    if (whole)
+    {
+      labels = LabelMap(img.geometry);
+      std::transform(img.data.begin(), img.data.end(), labels.data.begin(), [](float v) { return LabelValue(v); });
+      why = intensityImageReason(labels, file.filename().string());
+    }
+    if (!whole || !why.empty())
+    {
+      const auto [mn, mx] = std::minmax_element(img.data.begin(), img.data.end());
+      double sum = 0;
+      for (float v : img.data)
+      {
+        sum += v;
+      }
+      std::ostringstream s;
+      s << *mn << " .. " << *mx << ", mean " << sum / img.data.size();
+      row(out, "intensities", s.str());
+      if (!why.empty())
+      {
+        row(out, "note", why.substr(why.find(": ") + 2));
+      }
+      return;
+    }
   }
   // The names gravida reconstruct, snapshot and the workstation give its labels.
   const LabelMapTable names = labelTableForMap(file, embedded, tablePath);

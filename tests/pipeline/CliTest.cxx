@@ -22,6 +22,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -37,6 +38,19 @@ namespace
 fs::path scratch(const std::string& name)
 {
   return gravida::testing::scratchPath("cli", name);
+}
+
+// An image of whole numbers 1-200 independent from voxel to voxel: a T1's grey values, not labels.
+LabelMap greyLevels(const ImageGeometry& g, unsigned seed)
+{
+  LabelMap grey(g, 0);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> level(1, 200);
+  for (auto& v : grey.data)
+  {
+    v = static_cast<LabelValue>(level(rng));
+  }
+  return grey;
 }
 } // namespace
 
@@ -64,13 +78,7 @@ TEST(Cli, InfoTellsAnImageFromALabelMapAndNamesLabelsAsReconstructDoes)
   // atlases): the names from there, as reconstruct names its meshes.
   ImageGeometry g;
   g.size = { 24, 20, 10 };
-  LabelMap grey(g, 0);
-  std::mt19937 rng(3);
-  std::uniform_int_distribution<int> level(1, 200);
-  for (auto& v : grey.data)
-  {
-    v = static_cast<LabelValue>(level(rng));
-  }
+  const LabelMap grey = greyLevels(g, 3);
   const fs::path greyFile = scratch("info-grey.nii.gz");
   writeLabelMap(greyFile, grey);
   const CliRun image = gravidaRun("info " + greyFile.string());
@@ -78,6 +86,20 @@ TEST(Cli, InfoTellsAnImageFromALabelMapAndNamesLabelsAsReconstructDoes)
   EXPECT_NE(image.out.find("intensities"), std::string::npos) << image.out;
   EXPECT_NE(image.out.find("looks like an intensity image"), std::string::npos) << image.out;
   EXPECT_EQ(image.out.find("present"), std::string::npos) << image.out;
+  // A CT in signed Hounsfield units (whole numbers below 0): its intensities too, not "not a label".
+  const fs::path ct = scratch("info-ct.nrrd");
+  {
+    std::ofstream f(ct, std::ios::binary);
+    f << "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nspacings: 1 1 2\nencoding: raw\nendian: little\n\n";
+    for (int i = 0; i < 24; ++i)
+    {
+      const std::int16_t hu = static_cast<std::int16_t>(i < 12 ? -1000 : 40);
+      f.write(reinterpret_cast<const char*>(&hu), sizeof hu);
+    }
+  }
+  const CliRun hounsfield = gravidaRun("info " + ct.string());
+  ASSERT_EQ(hounsfield.code, 0) << hounsfield.err;
+  EXPECT_NE(hounsfield.out.find("-1000 .. 40, mean -480"), std::string::npos) << hounsfield.out;
   const fs::path dir = scratch("info-atlas");
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -273,13 +295,7 @@ TEST(Cli, ReconstructReportsHardLabelMaps)
   EXPECT_FALSE(fs::exists(never));
   // An intensity image of whole numbers given for the labels (a T1's grey values, independent
   // from voxel to voxel here): an error that says so, not 200 tissues meshed one by one.
-  LabelMap grey(g, 0);
-  std::mt19937 rng(7);
-  std::uniform_int_distribution<int> level(1, 200);
-  for (auto& v : grey.data)
-  {
-    v = static_cast<LabelValue>(level(rng));
-  }
+  const LabelMap grey = greyLevels(g, 7);
   const fs::path greyMap = scratch("t1-grey.nrrd");
   writeLabelMap(greyMap, grey);
   const CliRun image = gravidaRun("reconstruct " + greyMap.string() + " -o " + never.string());
