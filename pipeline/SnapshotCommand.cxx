@@ -3,6 +3,7 @@
 #include "AtomicFile.h"
 #include "IOError.h"
 #include "ImageIO.h"
+#include "LabelHistogram.h"
 #include "LabelTableIO.h"
 #include "PlaneResampling.h"
 
@@ -277,6 +278,10 @@ void runSnapshot(const SnapshotJob& job)
   {
     LabelTable embedded;
     labels = readLabelMap(*job.labels, &embedded);
+    if (const std::string why = intensityImageReason(labels, job.labels->string()); !why.empty())
+    {
+      throw std::invalid_argument(why + " (--image takes the image)");
+    }
     table = labelTableForMap(*job.labels, embedded, job.labelTable).table;
     if (job.image && !labels.geometry.sameGrid(image.geometry, 1e-3))
     {

@@ -401,6 +401,16 @@ TEST(Cli, SnapshotWritesAPictureAtTrueAspect)
   reader->GetOutput()->GetDimensions(dims);
   EXPECT_EQ(dims[0], info.geometry.size[0]);
   EXPECT_EQ(dims[1], 4 * info.geometry.size[2]);
+  // An image of whole numbers given as the labels (the T1 twice): refused, no picture.
+  const fs::path grey = scratch("snap-grey.nrrd"), never = scratch("never.png");
+  ImageGeometry small;
+  small.size = { 20, 20, 10 };
+  writeLabelMap(grey, greyLevels(small, 9));
+  fs::remove(never);
+  const CliRun swapped = gravidaRun("snapshot --labels " + grey.string() + " -o " + never.string());
+  EXPECT_EQ(swapped.code, 1);
+  EXPECT_NE(swapped.err.find("looks like an intensity image"), std::string::npos) << swapped.err;
+  EXPECT_FALSE(fs::exists(never));
 }
 
 TEST(Cli, RenderDrawsTheMeshInTheMiddleOfTheView)
