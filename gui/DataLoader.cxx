@@ -46,30 +46,6 @@ std::string lower(std::string s)
   return s;
 }
 
-bool isMeshFile(const fs::path& p)
-{
-  return fileKindOf(p) == FileKind::Mesh && fs::is_regular_file(p);
-}
-
-std::vector<fs::path> meshFilesIn(const fs::path& dir)
-{
-  std::vector<fs::path> files;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-  {
-    return files;
-  }
-  for (const auto& e : fs::directory_iterator(dir))
-  {
-    if (isMeshFile(e.path()))
-    {
-      files.push_back(e.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 std::string groupName(const fs::path& p)
 {
   const fs::path clean = p.lexically_normal();

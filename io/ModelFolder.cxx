@@ -32,29 +32,10 @@ bool isMeshFile(const fs::path& p)
   return ext == ".vtp" || ext == ".stl" || ext == ".ply" || ext == ".obj";
 }
 
-std::vector<fs::path> meshFiles(const fs::path& dir)
-{
-  std::vector<fs::path> files;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-  {
-    return files;
-  }
-  for (const auto& entry : fs::directory_iterator(dir))
-  {
-    if (entry.is_regular_file() && isMeshFile(entry.path()))
-    {
-      files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 std::vector<NamedMesh> readNamedMeshes(const fs::path& dir, bool requireClosed)
 {
   std::vector<NamedMesh> out;
-  for (const auto& file : meshFiles(dir))
+  for (const auto& file : meshFilesIn(dir))
   {
     TriangleMesh mesh = readMesh(file);
     if (requireClosed)
@@ -86,6 +67,25 @@ TriangleMesh readOptionalMesh(const fs::path& file)
   return fs::exists(file, ec) ? readMesh(file) : TriangleMesh{};
 }
 } // namespace
+
+std::vector<fs::path> meshFilesIn(const fs::path& dir)
+{
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+  {
+    return files;
+  }
+  for (const auto& entry : fs::directory_iterator(dir))
+  {
+    if (entry.is_regular_file() && isMeshFile(entry.path()))
+    {
+      files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
 
 std::string tissueNameForFileStem(const std::string& stem)
 {

@@ -17,6 +17,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace gravida
 {
@@ -41,6 +42,9 @@ WomanModel readModelFolder(const std::filesystem::path& folder,
 /// Writes every part the model holds (empty collision meshes and a missing transform are skipped),
 /// each file atomically; creates the folder and its sub-folders. Throws IOError on a failed write.
 void writeModelFolder(const std::filesystem::path& folder, const WomanModel& model);
+
+/// The mesh files (.vtp, .stl, .ply, .obj) of a folder, in name order; none when it is no folder.
+std::vector<std::filesystem::path> meshFilesIn(const std::filesystem::path& dir);
 
 /// "amniotic_fluid" -> "amniotic fluid"
 std::string tissueNameForFileStem(const std::string& stem);

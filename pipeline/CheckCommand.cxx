@@ -2,7 +2,9 @@
 
 #include "IOError.h"
 #include "JsonReport.h"
+#include "LabelTableIO.h"
 #include "MeshChecks.h"
+#include "MeshIO.h"
 #include "MeshRender.h"
 #include "ModelFolder.h"
 #include "ModelVoxelization.h"
@@ -65,16 +67,25 @@ vtkSmartPointer<vtkPolyData> forDisplay(const TriangleMesh& mesh)
 
 // The unit close up: the tissues around the fetus (wall, endometrium, fluid) and the bones
 // translucent, the placenta half, the fetus and its organs opaque; framed on the unit.
-void renderUnit(const WomanModel& model, int size, const std::filesystem::path& png)
+// `files`, when given, the unit's mesh files (a folder of meshes: each in the colour of the table
+// beside it, else its tissue's).
+void renderUnit(const WomanModel& model, int size, const std::filesystem::path& png,
+  const std::vector<std::filesystem::path>& files = {})
 {
   std::vector<vtkSmartPointer<vtkPolyData>> keep;
   std::vector<RenderItem> items;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-  for (const auto& m : model.ufu)
+  for (std::size_t i = 0; i < model.ufu.size(); ++i)
   {
+    const auto& m = model.ufu[i];
     keep.push_back(forDisplay(m.mesh));
     const bool around = m.name == "uterine wall" || m.name == "amniotic fluid" || m.name == "endometrium";
-    items.push_back({ keep.back(), tissueColour(m.name), around ? 0.2 : m.name == "placenta" ? 0.6 : 1.0 });
+    std::array<double, 3> colour = tissueColour(m.name);
+    if (const auto rgb = i < files.size() ? meshColour(files[i]) : std::nullopt)
+    {
+      colour = { (*rgb)[0] / 255.0, (*rgb)[1] / 255.0, (*rgb)[2] / 255.0 };
+    }
+    items.push_back({ keep.back(), colour, around ? 0.2 : m.name == "placenta" ? 0.6 : 1.0 });
     for (const auto& p : m.mesh.points)
     {
       lo = lo.cwiseMin(p);
@@ -86,8 +97,11 @@ void renderUnit(const WomanModel& model, int size, const std::filesystem::path& 
     keep.push_back(forDisplay(b.mesh));
     items.push_back({ keep.back(), { 0.93, 0.86, 0.70 }, 0.3 });
   }
-  keep.push_back(toPolyData(model.body)); // clustered, the translucent skin showed its flipped cells
-  items.push_back({ keep.back(), { 0.95, 0.76, 0.65 }, 0.15 });
+  if (!model.body.empty())
+  {
+    keep.push_back(toPolyData(model.body)); // clustered, the translucent skin showed its flipped cells
+    items.push_back({ keep.back(), { 0.95, 0.76, 0.65 }, 0.15 });
+  }
   RenderOptions o;
   o.width = o.height = size;
   o.views = { "anterior", "left" };
@@ -103,17 +117,41 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
   const auto t0 = std::chrono::steady_clock::now();
   requireOutputFolder(job.outputFolder);
   reportProgress(progress, 0.0, "reading the model");
-  ModelFolderReadOptions read;
-  read.requireUfu = false;
-  read.readCollision = false;
-  const WomanModel model = readModelFolder(job.modelFolder, read);
+  // A model folder, or a folder of meshes and no body (gravida reconstruct's, a segmentation's
+  // meshes from elsewhere): its meshes are checked as a unit's tissues, each apart from the others.
+  std::error_code ec;
+  const std::vector<std::filesystem::path> meshFiles =
+    std::filesystem::exists(job.modelFolder / "body.vtp", ec) ? std::vector<std::filesystem::path>{}
+                                                              : meshFilesIn(job.modelFolder);
+  WomanModel model;
+  if (meshFiles.empty())
+  {
+    ModelFolderReadOptions read;
+    read.requireUfu = false;
+    read.readCollision = false;
+    model = readModelFolder(job.modelFolder, read);
+  }
+  else
+  {
+    for (const auto& f : meshFiles)
+    {
+      model.ufu.push_back({ tissueNameForFileStem(f.stem().string()), readMesh(f) });
+    }
+  }
   const TriangleMesh fat = fatLayerSurface(model);
 
   std::vector<CheckedMesh> meshes;
-  meshes.push_back({ "the body", "body.vtp", Part::Body, &model.body });
-  for (const auto& m : model.ufu)
+  if (meshFiles.empty())
   {
-    meshes.push_back({ m.name, "ufu/" + fileStemForTissue(m.name) + ".vtp", Part::Unit, &m.mesh });
+    meshes.push_back({ "the body", "body.vtp", Part::Body, &model.body });
+  }
+  for (std::size_t i = 0; i < model.ufu.size(); ++i)
+  {
+    const auto& m = model.ufu[i];
+    meshes.push_back({ m.name,
+      meshFiles.empty() ? "ufu/" + fileStemForTissue(m.name) + ".vtp" : meshFiles[i].filename().string(),
+      Part::Unit,
+      &m.mesh });
   }
   for (const auto& b : model.skeleton)
   {
@@ -273,7 +311,7 @@ nlohmann::json runCheckJob(const CheckJob& job, std::ostream& log, const Progres
       reportProgress(progress, 0.95, "picture");
       try
       {
-        renderUnit(model, job.renderSize, job.outputFolder / "unit.png");
+        renderUnit(model, job.renderSize, job.outputFolder / "unit.png", meshFiles);
         rendered = true;
       }
       catch (const std::exception& e)

@@ -4,7 +4,9 @@
 // Polygon_mesh_processing::self_intersections), no tissue of the unit inside another, no bone in
 // the unit or in the fat, no fat in the unit, and every part inside the body; and a picture of the
 // unit close up (front and side, the body and the uterine wall translucent). Writes OUT/checks.json
-// and OUT/unit.png.
+// and OUT/unit.png. A folder of meshes without a body (gravida reconstruct's, meshes from another
+// tool) is checked the same way, its meshes as the unit's tissues: each closed, manifold, not
+// crossing itself, and none inside another.
 #pragma once
 
 #include "Progress.h"

@@ -39,25 +39,10 @@ std::vector<NamedMesh> readUfuMeshes(const std::filesystem::path& folder,
   {
     throw IOError(folder, "is not a folder (the UFU folder holds one mesh per tissue)");
   }
-  auto list = [](const std::filesystem::path& dir)
-  {
-    std::vector<std::filesystem::path> files;
-    for (const auto& entry : std::filesystem::directory_iterator(dir))
-    {
-      const std::string ext = entry.path().extension().string();
-      if (entry.is_regular_file() &&
-          (ext == ".vtp" || ext == ".stl" || ext == ".ply" || ext == ".obj"))
-      {
-        files.push_back(entry.path());
-      }
-    }
-    std::sort(files.begin(), files.end());
-    return files;
-  };
-  auto files = list(folder);
+  auto files = meshFilesIn(folder);
   if (files.empty() && std::filesystem::is_directory(folder / "truth", ec))
   {
-    files = list(folder / "truth");
+    files = meshFilesIn(folder / "truth");
     notes.push_back("the UFU folder has no meshes: its exact phantom surfaces (truth/) are used");
   }
   if (files.empty())

@@ -217,7 +217,7 @@ int main(int argc, char** argv)
   gravida::CheckJob cj;
   std::string checkModel, checkOut;
   bool checkNoPictures = false;
-  check->add_option("MODEL_DIR", checkModel, "Model folder (embed, simulate or fat output)")->required();
+  check->add_option("MODEL_DIR", checkModel, "Model folder (embed, simulate or fat output), or a folder of meshes without a body (gravida reconstruct output): its tissues")->required();
   check->add_option("--tolerance", cj.tolerance, "mm a vertex may lie on the wrong side of another mesh (default 0.001)")
     ->check(CLI::Range(0.0, 10.0));
   check->add_flag("--no-pictures", checkNoPictures, "Skip unit.png, the unit close up");

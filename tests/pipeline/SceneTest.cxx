@@ -9,6 +9,7 @@
 #include "CohortCommand.h"
 #include "ContentHash.h"
 #include "IOError.h"
+#include "MeshIO.h"
 #include "ModelFolder.h"
 #include "SceneFile.h"
 #include "AnalyticMeshes.h"
@@ -366,6 +367,30 @@ TEST(CheckStage, OverlapsAndPartsOutsideTheBodyAreFoundAndTheReportSaysSo)
   }
   EXPECT_EQ(inward["overlaps"].size(), 3u) << inward["overlaps"].dump();
   EXPECT_EQ(inward["meshes"][4]["file"], "skeleton/sacrum.vtp");
+  // A folder of meshes and no body (a reconstruction): its meshes as the unit's tissues, each
+  // apart from the others; the same overlap of 5 mm found, no body to be inside.
+  fs::create_directories(dir / "meshes");
+  writeMesh(dir / "meshes" / "placenta.vtp", m.ufu[0].mesh);
+  writeMesh(dir / "meshes" / "Amniotic_fluid.vtp", m.ufu[1].mesh);
+  job.modelFolder = dir / "meshes";
+  job.outputFolder = dir / "check-meshes";
+  const nlohmann::json folder = runCheckJob(job, log);
+  ASSERT_EQ(folder["meshes"].size(), 2u);
+  EXPECT_EQ(folder["meshes"][0]["file"], "Amniotic_fluid.vtp");
+  EXPECT_EQ(folder["meshes"][0]["name"], "Amniotic fluid");
+  EXPECT_EQ(folder["meshes_failed"].get<int>(), 0);
+  EXPECT_EQ(folder["pairs_checked"].get<int>(), 2);
+  ASSERT_EQ(folder["overlaps"].size(), 2u) << folder["overlaps"].dump();
+  for (const auto& o : folder["overlaps"])
+  {
+    EXPECT_EQ(o["rule"], "apart");
+    EXPECT_NEAR(o["deepest_mm"].get<double>(), 5.0, 0.3);
+  }
+  EXPECT_FALSE(folder["passed"].get<bool>());
+  // Apart, they pass.
+  writeMesh(dir / "meshes" / "Amniotic_fluid.vtp", sphereAt({ 25, 0, 0 }, 10, 3));
+  job.outputFolder = dir / "check-meshes-apart";
+  EXPECT_TRUE(runCheckJob(job, log)["passed"].get<bool>()) << log.str();
 }
 
 TEST(Cohort, TheGridExpandsFirstKeySlowestAndNothingIsWrittenForABadVariant)
