@@ -2,7 +2,8 @@
 # The main job on the embedded default data: installs the dependencies, builds, and writes to
 # out/demo/ a third-trimester MRI phantom (32 WA) and a first-trimester ultrasound phantom (12 WA)
 # with their label maps, images, landmarks and exact surfaces, plus pictures of both; then the
-# first-trimester model: the 12 WA unit reconstructed from its label map (MLS) and placed into the
+# first-trimester model: the 12 WA unit reconstructed from its label map (MLS; its meshes checked
+# by gravida check: out/demo/us-12wa/meshes-checks/checks.json) and placed into the
 # built-in woman body by the three landmarks (out/demo/embed-12wa/, picture embed-12wa.png), and
 # the standing posture of that model (out/demo/standing-12wa/, picture standing-12wa.png), a fat
 # layer sculpted on it and settled under standing gravity (examples/fat/belly.strokes.json, the
@@ -32,6 +33,7 @@ xvfb-run -a -s "-screen 0 1280x1024x24" "$g" render --views anterior left obliqu
 xvfb-run -a -s "-screen 0 1280x1024x24" "$g" render --views anterior left oblique --size 500 \
   "$out"/us-12wa/truth/{fetal_body,placenta}.vtp -o "$out/us-12wa-3d.png"
 "$g" reconstruct "$out/us-12wa/labels.nii.gz" -o "$out/us-12wa/meshes"
+xvfb-run -a -s "-screen 0 1280x1024x24" "$g" check "$out/us-12wa/meshes" -o "$out/us-12wa/meshes-checks"
 xvfb-run -a -s "-screen 0 1280x1024x24" "$g" embed --ufu "$out/us-12wa/meshes" -o "$out/embed-12wa"
 cp "$out/embed-12wa/embed.png" "$out/embed-12wa.png"
 xvfb-run -a -s "-screen 0 1280x1024x24" "$g" simulate "$out/embed-12wa" -o "$out/standing-12wa"
