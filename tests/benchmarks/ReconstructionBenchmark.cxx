@@ -7,8 +7,10 @@
 //   `gravida reconstruct`), --keep-partition-pieces without the partition's clean-up, --unbounded
 //   without the label map's bound on the partition, --bound-reach V,T the bound's reach (voxels,
 //   fine axes and thick axis);
-//   or --floor for the least work the method asks on the whole phantom (one kD-tree and one
-//   k-nearest PCA pass over every sample) against Slicer's whole chain, timed in the same run,
+//   or --floor for the least work the method asks on the whole phantom (one kD-tree, one
+//   k-nearest PCA pass and one projection step over every sample, one fit at each node of the
+//   marching grid beside the label map's boundary) against Slicer's whole chain, timed in the
+//   same run (with --k, --support, --resolution: those),
 //   or, for the speed of the whole phantom (every label, seconds per step, no accuracy):
 //   build/tests/benchmarks/gravida_reconstruction_benchmark --ga 32 --all --method mls
 //   or, on a real atlas (a 1 mm label map) cut to 1 x 1 x 4 mm by keeping every fourth slice:
@@ -33,6 +35,7 @@
 #include "PointCloudIndex.h"
 #include "SliceSubsampling.h"
 #include "TriangleMeshDistance.h"
+#include "TissuePartition.h"
 #include "TissueReconstruction.h"
 #include "UteroFetalPhantom.h"
 #include "VoxelSurfaces.h"
@@ -55,6 +58,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <random>
 #include <string>
@@ -353,11 +357,199 @@ void checkNesting(const char* method, const std::map<LabelValue, TissueSurface>&
     list.size(), method, pairs, vertices, -worst);
 }
 
+// The least work of seed 001's method on `labels`, every label, against Slicer's whole chain
+// in the same run (--floor).
+int runFloor(const LabelMap& labels, const ReconstructionOptions& chosenOptions)
+{
+  // What seed 001's method cannot do without, for every tissue of the map: the face samples,
+  // one kD-tree of them and one pass of k-nearest PCA normals (the method does it three times,
+  // and filters and meshes besides). Against the whole Slicer chain in the same run. With --k,
+  // that k.
+  const ReconstructionOptions o = resolvedOptions(chosenOptions, labels.geometry);
+  std::vector<LabelValue> present;
+  for (const auto& [v, count] : labelHistogram(labels))
+  {
+    if (v != 0 && count > 0)
+    {
+      present.push_back(v);
+    }
+  }
+  for (int run = 0; run < 2; ++run)
+  {
+    auto t0 = std::chrono::steady_clock::now();
+    auto seconds = [&t0]()
+    {
+      const auto t1 = std::chrono::steady_clock::now();
+      const double s = std::chrono::duration<double>(t1 - t0).count();
+      t0 = t1;
+      return s;
+    };
+    const auto interfaces = sampleInterfaces(labels, present);
+    std::vector<Eigen::Vector3d> pts, hints;
+    for (const auto& f : interfaces)
+    {
+      pts.insert(pts.end(), f.samples.points.begin(), f.samples.points.end());
+      hints.insert(hints.end(), f.samples.outward.begin(), f.samples.outward.end());
+    }
+    const double tSampling = seconds();
+    const auto tree = std::make_shared<const PointCloudIndex>(pts);
+    const double tTree = seconds();
+    const auto normals = estimatePcaNormals(pts, hints, o.neighbours, *tree);
+    const double tNormals = seconds();
+    // The smoothing the method asks: one MLS projection step of every sample (one radius
+    // query at h and one plane), where the defaults iterate up to 5.
+    const MlsSurface mls(pts, normals, o.support, false, tree);
+    std::vector<Eigen::Vector3d> projected(pts.size());
+    vtkSMPTools::For(0, static_cast<vtkIdType>(pts.size()), [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        projected[i] = mls.project(pts[i], 1);
+      }
+    });
+    const double tProjection = seconds();
+    // The partition's least evaluation: the product's partition (TissuePartition::nodeBlock,
+    // every tissue's samples with these normals, the label map's bound) at only the nodes of
+    // the marching grid beside the label map's boundary (a node whose nearest voxel's label
+    // differs from that of one of its 6 neighbours), by blocks of 4 x 4 x 4 nodes as the
+    // mesher asks. The contour runs between such nodes, so the method decides each of them by
+    // a fit; the mesher evaluates every node of the band around the samples besides. The
+    // nodes are listed before the clock starts.
+    std::map<LabelValue, std::size_t> slot;
+    std::vector<TissueSamples> perTissue;
+    for (const auto& f : interfaces)
+    {
+      for (const LabelValue l : { f.lower, f.upper })
+      {
+        if (l == 0)
+        {
+          continue;
+        }
+        if (!slot.count(l))
+        {
+          slot[l] = perTissue.size();
+          perTissue.emplace_back();
+          perTissue.back().label = l;
+        }
+      }
+    }
+    {
+      std::size_t at = 0;
+      for (const auto& f : interfaces)
+      {
+        for (std::size_t i = 0; i < f.samples.points.size(); ++i, ++at)
+        {
+          for (const LabelValue l : { f.lower, f.upper })
+          {
+            if (l != 0)
+            {
+              TissueSamples& t = perTissue[slot[l]];
+              t.points.push_back(pts[at]);
+              t.normals.push_back(l == f.lower ? normals[at] : Eigen::Vector3d(-normals[at]));
+            }
+          }
+        }
+      }
+    }
+    const auto& g = labels.geometry;
+    int nodes[3];
+    for (int d = 0; d < 3; ++d)
+    {
+      nodes[d] = static_cast<int>(std::floor((g.size[d] - 1) * g.spacing[d] / o.resolution)) + 1;
+    }
+    const Eigen::Matrix3d toWorld = g.indexToWorldMatrix();
+    auto labelAt = [&](int a, int b, int c)
+    {
+      const int v[3] = { a, b, c };
+      int idx[3];
+      for (int d = 0; d < 3; ++d)
+      {
+        idx[d] = std::clamp(static_cast<int>(std::lround(v[d] * o.resolution / g.spacing[d])), 0, g.size[d] - 1);
+      }
+      return labels.at(idx[0], idx[1], idx[2]);
+    };
+    constexpr int Block = 4;
+    const int blocks[3] = { (nodes[0] + Block - 1) / Block, (nodes[1] + Block - 1) / Block,
+      (nodes[2] + Block - 1) / Block };
+    std::vector<std::vector<std::vector<Eigen::Vector3d>>> blockNodes(blocks[2]);
+    vtkSMPTools::For(0, blocks[2], [&](vtkIdType zb, vtkIdType ze) {
+      for (vtkIdType zc = zb; zc < ze; ++zc)
+        for (int yc = 0; yc < blocks[1]; ++yc)
+          for (int xc = 0; xc < blocks[0]; ++xc)
+          {
+            std::vector<Eigen::Vector3d> qs;
+            for (int c = static_cast<int>(zc) * Block; c < std::min(nodes[2], (static_cast<int>(zc) + 1) * Block); ++c)
+              for (int b = yc * Block; b < std::min(nodes[1], (yc + 1) * Block); ++b)
+                for (int a = xc * Block; a < std::min(nodes[0], (xc + 1) * Block); ++a)
+                {
+                  const auto here = labelAt(a, b, c);
+                  if ((a > 0 && labelAt(a - 1, b, c) != here) || (a + 1 < nodes[0] && labelAt(a + 1, b, c) != here) ||
+                    (b > 0 && labelAt(a, b - 1, c) != here) || (b + 1 < nodes[1] && labelAt(a, b + 1, c) != here) ||
+                    (c > 0 && labelAt(a, b, c - 1) != here) || (c + 1 < nodes[2] && labelAt(a, b, c + 1) != here))
+                  {
+                    qs.push_back(g.origin +
+                      toWorld * Eigen::Vector3d(a * o.resolution / g.spacing[0], b * o.resolution / g.spacing[1],
+                                  c * o.resolution / g.spacing[2]));
+                  }
+                }
+            if (!qs.empty())
+            {
+              blockNodes[zc].push_back(std::move(qs));
+            }
+          }
+    });
+    std::size_t fits = 0;
+    for (const auto& slab : blockNodes)
+    {
+      for (const auto& qs : slab)
+      {
+        fits += qs.size();
+      }
+    }
+    seconds(); // the listing is not the method's work
+    const TissuePartition partition(labels, perTissue, o.support, surfaceReach(labels, o), o.fit == MlsFit::Sphere,
+      0.0, o.boundByLabelMap, boundReachPerAxis(o, g));
+    std::vector<double> sinkPerSlab(blocks[2], 0.0);
+    vtkSMPTools::For(0, blocks[2], [&](vtkIdType zb, vtkIdType ze) {
+      std::vector<PartitionNode> decided;
+      for (vtkIdType zc = zb; zc < ze; ++zc)
+      {
+        for (const auto& qs : blockNodes[zc])
+        {
+          partition.nodeBlock(qs, decided);
+          for (const auto& v : decided)
+          {
+            sinkPerSlab[zc] += v.margin;
+          }
+        }
+      }
+    });
+    const double sink = std::accumulate(sinkPerSlab.begin(), sinkPerSlab.end(), 0.0);
+    const double tFits = seconds();
+    ReconstructionOptions so;
+    so.method = ReconstructionMethod::Slicer;
+    const auto slicer = reconstructTissues(labels, present, so);
+    const double tSlicer = seconds();
+    const double together = tSampling + tTree + tNormals + tProjection + tFits;
+    std::printf("# run %d: %zu labels, %zu samples (k = %d, h = %.2f mm, grid %.2f mm): sampling %.2f s, "
+                "kD-tree %.2f s, one PCA pass %.2f s, one projection step %.2f s, %zu fits at the nodes "
+                "beside the boundary %.2f s, together %.2f s; Slicer's whole chain %.2f s (%zu meshes): "
+                "the floor is %.2f x Slicer's chain, without the contouring (checksum %.3g)\n",
+      run + 1, present.size(), pts.size(), o.neighbours, o.support, o.resolution, tSampling, tTree, tNormals,
+      tProjection, fits, tFits, together, tSlicer, slicer.size(), together / tSlicer, sink);
+  }
+  return 0;
+}
+
 int runAtlas(const std::string& path, std::vector<LabelValue> chosen, int step, const ReconstructionOptions& chosenOptions,
-  bool nesting, const char* writeLabels)
+  bool nesting, const char* writeLabels, bool floor)
 {
   const LabelMap fine = readLabelMap(path);
   const LabelMap thick = keepEveryNthSlice(fine, step);
+  if (floor)
+  {
+    std::printf("# atlas %s cut to %d slices of %.2f mm\n", path.c_str(), thick.geometry.size[2], thick.geometry.spacing[2]);
+    return runFloor(thick, chosenOptions);
+  }
   if (writeLabels)
   {
     // The thick map, for gravida reconstruct and a look.
@@ -715,7 +907,7 @@ int main(int argc, char** argv)
     }
   }
   if (!atlas.empty())
-    return runAtlas(atlas, atlasLabels, step, chosenOptions, nesting, writeLabels);
+    return runAtlas(atlas, atlasLabels, step, chosenOptions, nesting, writeLabels, floor);
   if (methods.empty())
     methods = { ReconstructionMethod::MLS,
       ReconstructionMethod::Poisson,
@@ -751,53 +943,7 @@ int main(int argc, char** argv)
     return 0;
   }
   if (floor)
-  {
-    // What seed 001's method cannot do without, for every tissue of the map: the face samples,
-    // one kD-tree of them and one pass of k-nearest PCA normals (the method does it three times,
-    // and filters and meshes besides). Against the whole Slicer chain in the same run. With --k,
-    // that k.
-    const ReconstructionOptions o = resolvedOptions(chosenOptions, labels.geometry);
-    std::vector<LabelValue> present;
-    for (const auto& [v, count] : labelHistogram(labels))
-    {
-      if (v != 0 && count > 0)
-      {
-        present.push_back(v);
-      }
-    }
-    for (int run = 0; run < 2; ++run)
-    {
-      auto t0 = std::chrono::steady_clock::now();
-      auto seconds = [&t0]()
-      {
-        const auto t1 = std::chrono::steady_clock::now();
-        const double s = std::chrono::duration<double>(t1 - t0).count();
-        t0 = t1;
-        return s;
-      };
-      const auto interfaces = sampleInterfaces(labels, present);
-      std::vector<Eigen::Vector3d> pts, hints;
-      for (const auto& f : interfaces)
-      {
-        pts.insert(pts.end(), f.samples.points.begin(), f.samples.points.end());
-        hints.insert(hints.end(), f.samples.outward.begin(), f.samples.outward.end());
-      }
-      const double tSampling = seconds();
-      const PointCloudIndex tree(pts);
-      const double tTree = seconds();
-      const auto normals = estimatePcaNormals(pts, hints, o.neighbours, tree);
-      const double tNormals = seconds();
-      ReconstructionOptions so;
-      so.method = ReconstructionMethod::Slicer;
-      const auto slicer = reconstructTissues(labels, present, so);
-      const double tSlicer = seconds();
-      std::printf("# run %d: %zu labels, %zu samples (k = %d): sampling %.2f s, kD-tree %.2f s, one PCA pass "
-                  "%.2f s, together %.2f s; Slicer's whole chain %.2f s (%zu meshes, %zu normals)\n",
-        run + 1, present.size(), pts.size(), o.neighbours, tSampling, tTree, tNormals,
-        tSampling + tTree + tNormals, tSlicer, slicer.size(), normals.size());
-    }
-    return 0;
-  }
+    return runFloor(labels, chosenOptions);
   if (all)
   {
     // Speed only: every tissue of the map (or --only), as `gravida reconstruct` does, with the
