@@ -590,14 +590,15 @@ LabelTable labelTableFor(const fs::path& labelFile,
   std::string* missing,
   const std::optional<fs::path>& given)
 {
-  LabelMapTable names = labelTableForMap(labelFile, embedded, given);
+  const auto histogram = labelHistogram(labels);
+  LabelMapTable names = labelTableForMap(labelFile, embedded, histogram, given);
   if (missing)
   {
     *missing = names.missing;
   }
   LabelTable table = std::move(names.table);
   // Values the table does not name: a name and a colour of their own (golden-angle hues).
-  for (const auto& [value, count] : labelHistogram(labels))
+  for (const auto& [value, count] : histogram)
   {
     (void)count;
     if (value != 0 && !table.find(value))

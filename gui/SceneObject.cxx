@@ -98,19 +98,21 @@ void buildDisplayMesh(SceneObject& m, std::size_t maxTriangles)
 void applyMeshDefaults(SceneObject& m, const LabelTable* table)
 {
   // The label table's colour, so that an outline has its label's colour on the slices.
-  const LabelEntry* e = table ? table->findByName(m.name) : nullptr;
-  if (!e)
+  // A "label N" mesh (a map without a table, gravida reconstruct's label_N.vtp) takes the
+  // distinct colour its label has on the slices.
+  std::optional<std::array<int, 3>> rgb = table ? table->colourForName(m.name) : std::nullopt;
+  if (!rgb)
   {
-    e = defaultLabelTable().findByName(m.name);
+    rgb = defaultLabelTable().colourForName(m.name);
   }
-  if (e)
+  if (rgb)
   {
-    m.color = { e->rgb[0] / 255.0, e->rgb[1] / 255.0, e->rgb[2] / 255.0 };
+    m.color = { (*rgb)[0] / 255.0, (*rgb)[1] / 255.0, (*rgb)[2] / 255.0 };
   }
   switch (m.role)
   {
   case MeshRole::Body:
-    if (!e)
+    if (!rgb)
     {
       m.color = { 0.95, 0.76, 0.65 };
     }

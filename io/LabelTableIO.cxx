@@ -1,10 +1,13 @@
 #include "LabelTableIO.h"
 
+#include <algorithm>
+
 #include "AtomicFile.h"
 #include "EmbeddedResources.h"
 #include "FileFormat.h"
 #include "IOError.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -199,6 +202,7 @@ std::optional<std::filesystem::path> labelTableBeside(const std::filesystem::pat
 
 LabelMapTable labelTableForMap(const std::filesystem::path& labelMap,
   const LabelTable& embedded,
+  const std::vector<std::pair<LabelValue, std::size_t>>& histogram,
   const std::optional<std::filesystem::path>& given)
 {
   if (given)
@@ -214,11 +218,25 @@ LabelMapTable labelTableForMap(const std::filesystem::path& labelMap,
     return { readLabelTable(*beside), {}, *beside };
   }
   const LabelTable& own = defaultLabelTable();
+  const std::string none = "no label table for " + labelMap.filename().string() +
+    " (none given, none in its header, no labels.txt or " + labelMap.filename().string() +
+    ".txt beside it)";
+  // A map numbered otherwise (an atlas's 48 cortical areas) would get fetal names for its first
+  // values and "label N" for the rest: then none of Gravida's names.
+  const auto foreign = std::find_if(histogram.begin(),
+    histogram.end(),
+    [&own](const auto& vc) { return vc.first != 0 && vc.second > 0 && !own.find(vc.first); });
+  if (foreign != histogram.end())
+  {
+    return { LabelTable{},
+      none + ": its label " + std::to_string(foreign->first) +
+        " is none of Gravida's tissues, so the map is not numbered by Gravida's tissue table and "
+        "each label is named 'label N'",
+      {} };
+  }
   return { own,
-    "no label table for " + labelMap.filename().string() +
-      " (none given, none in its header, no labels.txt or " + labelMap.filename().string() +
-      ".txt beside it): its labels are named by Gravida's tissue table (1 " + own.nameOf(1) +
-      ", 6 " + own.nameOf(6) + ", ...)",
+    none + ": its labels are named by Gravida's tissue table (1 " + own.nameOf(1) + ", 6 " +
+      own.nameOf(6) + ", ...)",
     {} };
 }
 

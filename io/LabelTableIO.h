@@ -30,19 +30,24 @@ std::optional<std::filesystem::path> labelTableBeside(const std::filesystem::pat
 struct LabelMapTable
 {
   LabelTable table;
-  /// Empty when the map has a table of its own; else a sentence naming the file and saying that
-  /// its labels take Gravida's tissue names (an atlas's label 6 then reads "fetal body").
+  /// Empty when the map has a table of its own; else a sentence naming the file and saying how
+  /// its labels are named: by Gravida's tissue table when every value present is one of
+  /// Gravida's tissues (an atlas's label 6 then reads "fetal body"), else each "label N" (the
+  /// table is empty: an atlas of 48 cortical areas is not numbered by Gravida's table).
   std::string missing;
   /// Where the names came from: the table file read (given or beside the map), the map itself
   /// (its own segments), or empty for Gravida's own.
   std::filesystem::path source;
 };
-/// The table for the label map `labelMap`: `given` (a table file the user named), else the map's
-/// own segments (`embedded`, a .seg.nrrd's), else labelTableBeside, else Gravida's own
-/// (defaultLabelTable), said in `missing`. gravida reconstruct and snapshot and the workstation
-/// all choose so.
+/// The table for the label map `labelMap`, whose `histogram` (labelHistogram: value, voxels)
+/// says which values it holds: `given` (a table file the user named), else the map's own
+/// segments (`embedded`, a .seg.nrrd's), else labelTableBeside, else Gravida's own
+/// (defaultLabelTable) when every value present names one of Gravida's tissues, else none (every
+/// label "label N"); the last two said in `missing`. gravida reconstruct, snapshot and info and
+/// the workstation all choose so.
 LabelMapTable labelTableForMap(const std::filesystem::path& labelMap,
   const LabelTable& embedded,
+  const std::vector<std::pair<LabelValue, std::size_t>>& histogram,
   const std::optional<std::filesystem::path>& given = std::nullopt);
 
 /// The colour of a mesh file by its name (its stem, as gravida reconstruct writes it from the

@@ -83,7 +83,47 @@ std::vector<fs::path> meshFilesIn(const fs::path& dir)
       files.push_back(entry.path());
     }
   }
-  std::sort(files.begin(), files.end());
+  // Natural order: runs of digits compare by their number, so label_2 comes before label_10
+  // (an atlas's meshes, gravida reconstruct's "label N"); names without digits in name order.
+  auto naturalLess = [](const fs::path& pa, const fs::path& pb)
+  {
+    const std::string a = pa.filename().string(), b = pb.filename().string();
+    std::size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size())
+    {
+      const bool da = std::isdigit(static_cast<unsigned char>(a[i])) != 0;
+      const bool db = std::isdigit(static_cast<unsigned char>(b[j])) != 0;
+      if (da && db)
+      {
+        std::size_t ei = i, ej = j;
+        while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei])))
+          ++ei;
+        while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej])))
+          ++ej;
+        // Without leading zeros, the shorter run is the smaller number.
+        std::size_t zi = i, zj = j;
+        while (zi + 1 < ei && a[zi] == '0')
+          ++zi;
+        while (zj + 1 < ej && b[zj] == '0')
+          ++zj;
+        if (ei - zi != ej - zj)
+          return ei - zi < ej - zj;
+        if (const int c = a.compare(zi, ei - zi, b, zj, ej - zj); c != 0)
+          return c < 0;
+        i = ei;
+        j = ej;
+        continue;
+      }
+      if (a[i] != b[j])
+        return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+    if (a.size() - i != b.size() - j)
+      return a.size() - i < b.size() - j;
+    return pa < pb; // equal but for leading zeros: any fixed order
+  };
+  std::sort(files.begin(), files.end(), naturalLess);
   return files;
 }
 

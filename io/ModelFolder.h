@@ -43,7 +43,8 @@ WomanModel readModelFolder(const std::filesystem::path& folder,
 /// each file atomically; creates the folder and its sub-folders. Throws IOError on a failed write.
 void writeModelFolder(const std::filesystem::path& folder, const WomanModel& model);
 
-/// The mesh files (.vtp, .stl, .ply, .obj) of a folder, in name order; none when it is no folder.
+/// The mesh files (.vtp, .stl, .ply, .obj) of a folder, in natural name order (label_2 before
+/// label_10); none when it is no folder.
 std::vector<std::filesystem::path> meshFilesIn(const std::filesystem::path& dir);
 
 /// "amniotic_fluid" -> "amniotic fluid"

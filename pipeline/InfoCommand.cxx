@@ -108,16 +108,17 @@ void printImage(const std::filesystem::path& file, std::ostream& out,
     }
   }
   // The names gravida reconstruct, snapshot and the workstation give its labels.
-  const LabelMapTable names = labelTableForMap(file, embedded, tablePath);
+  const auto hist = labelHistogram(labels);
+  const LabelMapTable names = labelTableForMap(file, embedded, hist, tablePath);
   const LabelTable& table = names.table;
-  const std::string tableSource = names.source.empty() ? "Gravida's tissue table"
+  const std::string tableSource = names.table.empty()    ? "none ('label N')"
+                                  : names.source.empty() ? "Gravida's tissue table"
                                   : names.source == file ? "segments in the file"
                                                          : names.source.string();
   if (!names.missing.empty())
   {
     row(out, "warning", names.missing);
   }
-  const auto hist = labelHistogram(labels);
   const std::size_t present = std::count_if(hist.begin(), hist.end(), [](const auto& p) { return p.first != 0; });
   row(out, "labels", std::to_string(present) + " present, names from " + tableSource);
   out << "  " << std::right << std::setw(6) << "value" << std::setw(12) << "voxels" << std::setw(16) << "volume (mL)"

@@ -33,7 +33,8 @@ void runReconstructJob(const ReconstructJob& job,
   const auto t0 = std::chrono::steady_clock::now();
   LabelTable embedded;
   const LabelMap labels = readLabelMap(job.labels, &embedded);
-  const LabelMapTable names = labelTableForMap(job.labels, embedded, job.labelTable);
+  const auto histogram = labelHistogram(labels);
+  const LabelMapTable names = labelTableForMap(job.labels, embedded, histogram, job.labelTable);
   const LabelTable& table = names.table;
   if (job.format != "vtp" && job.format != "stl" && job.format != "ply" && job.format != "obj")
   {
@@ -70,7 +71,7 @@ void runReconstructJob(const ReconstructJob& job,
   // whoever opens it later (the workstation, a moved copy) names the meshes the same way, even
   // when the table was given on the command line; none when Gravida's own names were taken.
   LabelTable present;
-  for (const auto& [v, count] : labelHistogram(labels))
+  for (const auto& [v, count] : histogram)
   {
     labelCount += v != 0 && count > 0 ? 1 : 0;
     if (const LabelEntry* e = table.find(v); e && count > 0)
@@ -148,7 +149,7 @@ void runReconstructJob(const ReconstructJob& job,
       {
         t["largest_hole_mm"] = s.largestHole;
       }
-      if (!table.find(s.label))
+      if (!table.empty() && !table.find(s.label)) // an empty table is said once, in `missing`
       {
         t["warnings"].push_back(
           "label " + std::to_string(s.label) + " is not in the label table: named '" + name + "'");

@@ -282,7 +282,7 @@ void runSnapshot(const SnapshotJob& job)
     {
       throw std::invalid_argument(why + " (--image takes the image)");
     }
-    table = labelTableForMap(*job.labels, embedded, job.labelTable).table;
+    table = labelTableForMap(*job.labels, embedded, labelHistogram(labels), job.labelTable).table;
     if (job.image && !labels.geometry.sameGrid(image.geometry, 1e-3))
     {
       // Another grid (an atlas over a T1 of its space): onto the image's, nearest voxel.

@@ -334,6 +334,46 @@ TEST(DataLoader, AReconstructFolderKeepsTheNamesItWasMadeWith)
   const LoadedData u = loadPaths({ job.outputFolder });
   ASSERT_EQ(u.notes.size(), 1u);
   EXPECT_NE(u.notes[0].find("no label table for atlas.nii.gz"), std::string::npos) << u.notes[0];
+
+  // Without a table, values beyond Gravida's tissues (16 is none): every label "label N", in
+  // its distinct colour on the slices and in 3-D, the meshes in the order of their values.
+  LabelMap other(g, 0);
+  for (int k = 3; k < 9; ++k)
+    for (int j = 3; j < 11; ++j)
+      for (int i = 2; i < 14; ++i)
+        other.at(i, j, k) = i < 6 ? 10 : i < 10 ? 2 : 16;
+  writeLabelMap(atlasDir / "other.nii.gz", other);
+  job.labels = atlasDir / "other.nii.gz";
+  job.outputFolder = scratch("recon-numbered");
+  fs::remove_all(job.outputFolder);
+  runReconstructJob(job, log);
+  EXPECT_TRUE(fs::exists(job.outputFolder / "label_2.vtp")) << log.str();
+  EXPECT_FALSE(fs::exists(job.outputFolder / "labels.txt"));
+  const LoadedData n = loadPaths({ job.outputFolder });
+  ASSERT_EQ(n.notes.size(), 1u);
+  EXPECT_NE(n.notes[0].find("its label 16 is none of Gravida's tissues"), std::string::npos) << n.notes[0];
+  std::vector<std::string> order;
+  for (const auto& o : n.objects)
+  {
+    if (o->kind == ObjectKind::Labels)
+    {
+      EXPECT_EQ(o->table.nameOf(2), "label 2"); // not Gravida's "maternal bone"
+      EXPECT_EQ(o->table.find(16)->rgb, distinctColour(16));
+    }
+    if (o->kind == ObjectKind::Mesh)
+    {
+      order.push_back(o->name);
+      const LabelValue v = static_cast<LabelValue>(std::stoi(o->name.substr(o->name.find_last_of(" _") + 1)));
+      for (int c = 0; c < 3; ++c)
+      {
+        EXPECT_NEAR(o->color[c], distinctColour(v)[c] / 255.0, 1e-9) << o->name;
+      }
+    }
+  }
+  ASSERT_EQ(order.size(), 3u);
+  EXPECT_EQ(order[0].substr(order[0].find_last_of(" _") + 1), "2");
+  EXPECT_EQ(order[1].substr(order[1].find_last_of(" _") + 1), "10");
+  EXPECT_EQ(order[2].substr(order[2].find_last_of(" _") + 1), "16");
 }
 
 TEST(DataLoader, AVoxelModelFolderWithItsTissuePropertiesAndItsModel)

@@ -139,31 +139,53 @@ TEST(LabelTableIO, AMeshTakesTheColourOfTheTableBesideIt)
   EXPECT_EQ(LabelTable({ fornix }).findByName("Fornix_(cres)___Stria_terminalis")->value, 39);
 }
 
-// The table of a label map: the one given, its own segments, the one beside it, else Gravida's,
-// said.
+// The table of a label map: the one given, its own segments, the one beside it, else Gravida's
+// when the map holds only Gravida's tissue values, else none ("label N"); the last two said.
 TEST(LabelTableIO, ALabelMapsTableIsGivenItsOwnBesideItOrGravidasSaid)
 {
   const auto dir = gravida::testing::scratchPath("labeltable", "for-map");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const auto map = dir / "atlas.nii.gz";
-  const LabelMapTable none = labelTableForMap(map, LabelTable{});
+  // Values 0, 1 and 6: all of them Gravida's tissues (maternal tissue, fetal body).
+  const std::vector<std::pair<LabelValue, std::size_t>> ours{ { 0, 100 }, { 1, 10 }, { 6, 5 } };
+  const LabelMapTable none = labelTableForMap(map, LabelTable{}, ours);
   EXPECT_EQ(none.table.nameOf(6), "fetal body");
   EXPECT_NE(none.missing.find("no label table for atlas.nii.gz"), std::string::npos) << none.missing;
+  EXPECT_NE(none.missing.find("Gravida's tissue table (1 "), std::string::npos) << none.missing;
   EXPECT_TRUE(none.source.empty());
+  // Harvard-Oxford's values 1..48 (no table beside it in mricron-data): value 16 is none of
+  // Gravida's tissues, so its label 6 is no fetal body either.
+  std::vector<std::pair<LabelValue, std::size_t>> atlas{ { 0, 1000 } };
+  for (LabelValue v = 1; v <= 48; ++v)
+  {
+    atlas.push_back({ v, 10 });
+  }
+  const LabelMapTable foreign = labelTableForMap(map, LabelTable{}, atlas);
+  EXPECT_TRUE(foreign.table.empty());
+  EXPECT_EQ(foreign.table.nameOf(6), "label 6");
+  EXPECT_NE(foreign.missing.find("no label table for atlas.nii.gz"), std::string::npos) << foreign.missing;
+  EXPECT_NE(foreign.missing.find("its label 16 is none of Gravida's tissues"), std::string::npos)
+    << foreign.missing;
+  EXPECT_NE(foreign.missing.find("'label N'"), std::string::npos) << foreign.missing;
+  EXPECT_TRUE(foreign.source.empty());
+  // A value counted with no voxel is not present.
+  atlas.resize(16);
+  atlas.push_back({ 16, 0 });
+  EXPECT_EQ(labelTableForMap(map, LabelTable{}, atlas).table.nameOf(6), "fetal body");
   std::ofstream(dir / "atlas.nii.txt") << "6 Frontal_Pole\n";
-  const LabelMapTable beside = labelTableForMap(map, LabelTable{});
+  const LabelMapTable beside = labelTableForMap(map, LabelTable{}, atlas);
   EXPECT_EQ(beside.table.nameOf(6), "Frontal Pole");
   EXPECT_TRUE(beside.missing.empty());
   EXPECT_EQ(beside.source, dir / "atlas.nii.txt");
   LabelEntry e;
   e.value = 6;
   e.name = "own segment";
-  const LabelMapTable own = labelTableForMap(map, LabelTable({ e }));
+  const LabelMapTable own = labelTableForMap(map, LabelTable({ e }), atlas);
   EXPECT_EQ(own.table.nameOf(6), "own segment");
   EXPECT_EQ(own.source, map);
   std::ofstream(dir / "given.txt") << "6 Given\n";
-  const LabelMapTable given = labelTableForMap(map, LabelTable({ e }), dir / "given.txt");
+  const LabelMapTable given = labelTableForMap(map, LabelTable({ e }), atlas, dir / "given.txt");
   EXPECT_EQ(given.table.nameOf(6), "Given");
   EXPECT_TRUE(given.missing.empty());
   EXPECT_EQ(given.source, dir / "given.txt");

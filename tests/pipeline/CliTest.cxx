@@ -329,11 +329,19 @@ TEST(Cli, ReconstructReportsHardLabelMaps)
   const auto report = nlohmann::json::parse(std::ifstream(out / "report.json"));
   ASSERT_EQ(report["tissues"].size(), 300u);
   // Two warnings of the whole map: more labels than a voxel model holds, and no label table of
-  // its own (its labels 1-22 get the names of Gravida's tissues).
+  // its own; its values go beyond Gravida's tissues (label 16 is none), so every label is named
+  // "label N", and said once for the map, not once per label.
   ASSERT_EQ(report["warnings"].size(), 2u);
   EXPECT_NE(report["warnings"][0].get<std::string>().find("more than the 255"), std::string::npos);
   EXPECT_NE(report["warnings"][1].get<std::string>().find("no label table for many-labels.nrrd"), std::string::npos)
     << report["warnings"][1];
+  EXPECT_NE(report["warnings"][1].get<std::string>().find("its label 16 is none of Gravida's tissues"),
+    std::string::npos)
+    << report["warnings"][1];
+  EXPECT_EQ(report["tissues"][5]["name"], "label 6"); // not "fetal body"
+  EXPECT_EQ(report["tissues"][5]["file"], "label_6.vtp");
+  EXPECT_TRUE(report["label_table"].is_null());
+  EXPECT_FALSE(fs::exists(out / "labels.txt"));
   EXPECT_NE(r.out.find("warning: no label table for many-labels.nrrd"), std::string::npos) << r.out;
   auto warned = [](const nlohmann::json& t, const std::string& what)
   {
@@ -347,9 +355,23 @@ TEST(Cli, ReconstructReportsHardLabelMaps)
   EXPECT_TRUE(warned(first, "touches the image border"));
   const auto& last = report["tissues"][299];
   EXPECT_EQ(last["label"], 300);
-  EXPECT_TRUE(warned(last, "is not in the label table"));
+  EXPECT_FALSE(warned(last, "is not in the label table"));
   EXPECT_FALSE(warned(last, "touches the image border"));
   EXPECT_TRUE(fs::exists(out / last["file"].get<std::string>()));
+  // A table given that misses a label: that label's own warning.
+  const fs::path partial = scratch("many-labels-partial.txt");
+  std::ofstream(partial) << "1 first\n";
+  const fs::path outPartial = scratch("recon-many-partial");
+  fs::remove_all(outPartial);
+  const CliRun rp = gravidaRun("reconstruct " + manyMap.string() + " --labels " + partial.string() +
+    " --only 1 300 --method slicer -o " + outPartial.string());
+  ASSERT_EQ(rp.code, 0) << rp.err;
+  const auto reportPartial = nlohmann::json::parse(std::ifstream(outPartial / "report.json"));
+  ASSERT_EQ(reportPartial["tissues"].size(), 2u);
+  EXPECT_EQ(reportPartial["tissues"][0]["name"], "first");
+  EXPECT_FALSE(warned(reportPartial["tissues"][0], "is not in the label table"));
+  EXPECT_TRUE(warned(reportPartial["tissues"][1], "label 300 is not in the label table: named 'label 300'"))
+    << reportPartial["tissues"][1]["warnings"];
   // No staging folder is left beside the output.
   for (const auto& e : fs::directory_iterator(out.parent_path()))
   {
