@@ -27,8 +27,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <map>
+#include <unistd.h>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -50,6 +54,63 @@ std::string formatName(const std::filesystem::path& path)
   if (ext == ".mha" || ext == ".mhd")
     return "MetaImage";
   return "unknown";
+}
+
+// The name ITK is given for `path`. ITK's NIfTI library, asked for X.nii.gz, reads X.nii instead
+// when that file lies beside it (its header from one, its voxels from the other: an atlas
+// gunzipped next to a converted copy read as text bytes for labels). Such a file is read
+// through a link of its own in a private folder, removed at exit.
+std::string itkName(const std::filesystem::path& path)
+{
+  const std::string ext = compoundExtension(path);
+  std::error_code ec;
+  if (ext != ".nii.gz")
+  {
+    return path.string();
+  }
+  const std::string file = path.filename().string();
+  const auto sibling = path.parent_path() / (file.substr(0, file.size() - 3));
+  if (!std::filesystem::exists(sibling, ec))
+  {
+    return path.string();
+  }
+  struct Links
+  {
+    std::mutex lock;
+    std::filesystem::path folder;
+    std::map<std::string, std::string> of;
+    ~Links()
+    {
+      std::error_code e;
+      if (!folder.empty())
+      {
+        std::filesystem::remove_all(folder, e);
+      }
+    }
+  };
+  static Links links;
+  const std::lock_guard<std::mutex> hold(links.lock);
+  const std::string absolute = std::filesystem::absolute(path, ec).string();
+  if (const auto it = links.of.find(absolute); it != links.of.end())
+  {
+    return it->second;
+  }
+  if (links.folder.empty())
+  {
+    links.folder = std::filesystem::temp_directory_path(ec) / ("gravida-nifti-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(links.folder, ec);
+  }
+  const auto link = links.folder / (std::to_string(links.of.size()) + ".nii.gz");
+  std::filesystem::remove(link, ec);
+  std::filesystem::create_symlink(absolute, link, ec);
+  if (ec)
+  {
+    throw IOError(path, "lies beside " + sibling.filename().string() +
+        ", which ITK's NIfTI reader would read in its place, and no link to it could be made (" +
+        ec.message() + "): move one of the two");
+  }
+  links.of[absolute] = link.string();
+  return link.string();
 }
 
 itk::ImageIOBase::Pointer createImageIO(const std::filesystem::path& path)
@@ -155,7 +216,7 @@ void checkDimensions(const std::filesystem::path& path, const itk::ImageIOBase* 
 itk::ImageIOBase::Pointer openHeader(const std::filesystem::path& path)
 {
   auto io = createImageIO(path);
-  io->SetFileName(path.string());
+  io->SetFileName(itkName(path));
   try
   {
     io->ReadImageInformation();
@@ -213,6 +274,132 @@ void checkGzipComplete(const std::filesystem::path& path, std::uint64_t voxelByt
   }
 }
 
+void requireBytes(const std::filesystem::path& path, std::uint64_t held, std::uint64_t needed, const std::string& what)
+{
+  if (held < needed)
+  {
+    throw IOError(path, "is truncated: it holds " + std::to_string(held) + " bytes, " + what + " need " +
+        std::to_string(needed));
+  }
+}
+
+// ITK's NIfTI reader of an uncompressed .nii and its MetaImage reader (.mha, .mhd) return what a
+// cut file holds, the rest zeros, without an error: the file must hold the header and every
+// voxel (for compressed MetaImage data, the CompressedDataSize its header announces).
+void checkRawComplete(const std::filesystem::path& path, std::uint64_t voxelBytes)
+{
+  const std::string ext = compoundExtension(path);
+  std::error_code ec;
+  if (ext == ".nii")
+  {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char h[176] = {};
+    in.read(reinterpret_cast<char*>(h), sizeof h);
+    auto word = [&h](int at, int bytes, bool swap)
+    {
+      std::uint64_t v = 0;
+      for (int b = 0; b < bytes; ++b)
+      {
+        v |= static_cast<std::uint64_t>(h[at + (swap ? bytes - 1 - b : b)]) << (8 * b);
+      }
+      return v;
+    };
+    std::uint64_t offset = 0;
+    for (const bool swap : { false, true })
+    {
+      const std::uint64_t size = word(0, 4, swap);
+      if (size == 348)
+      {
+        const auto bits = static_cast<std::uint32_t>(word(108, 4, swap));
+        float f = 0;
+        std::memcpy(&f, &bits, sizeof f);
+        offset = std::isfinite(f) && f > 352 ? static_cast<std::uint64_t>(f) : 352;
+        break;
+      }
+      if (size == 540)
+      {
+        offset = std::max<std::uint64_t>(544, word(168, 8, swap));
+        break;
+      }
+    }
+    if (offset > 0)
+    {
+      requireBytes(path, std::filesystem::file_size(path, ec), offset + voxelBytes,
+        "the header (" + std::to_string(offset) + ") and the voxels");
+    }
+    return;
+  }
+  if (ext != ".mha" && ext != ".mhd")
+  {
+    return;
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string line, dataFile;
+  bool compressed = false;
+  std::uint64_t compressedSize = 0;
+  while (std::getline(in, line))
+  {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos)
+    {
+      continue;
+    }
+    auto trim = [](std::string t)
+    {
+      const auto a = t.find_first_not_of(" \t\r");
+      const auto b = t.find_last_not_of(" \t\r");
+      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+    };
+    const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+    if (key == "CompressedData")
+    {
+      compressed = value == "True" || value == "true" || value == "1";
+    }
+    else if (key == "CompressedDataSize")
+    {
+      compressedSize = std::strtoull(value.c_str(), nullptr, 10);
+    }
+    else if (key == "ElementDataFile")
+    {
+      dataFile = value;
+      break;
+    }
+  }
+  std::uint64_t held = 0;
+  if (dataFile == "LOCAL")
+  {
+    const auto at = in.tellg();
+    if (at < 0)
+    {
+      return;
+    }
+    held = std::filesystem::file_size(path, ec) - static_cast<std::uint64_t>(at);
+  }
+  else if (!dataFile.empty() && dataFile != "LIST" && dataFile.find('%') == std::string::npos &&
+    dataFile.find(' ') == std::string::npos)
+  {
+    const auto raw = path.parent_path() / dataFile;
+    if (!std::filesystem::is_regular_file(raw, ec))
+    {
+      throw IOError(path, "names its voxel data file " + dataFile + ", which is missing");
+    }
+    held = std::filesystem::file_size(raw, ec);
+  }
+  else
+  {
+    return; // a list of slice files: left to ITK
+  }
+  if (compressed)
+  {
+    if (compressedSize > 0)
+    {
+      requireBytes(path, held, compressedSize, "the compressed voxels its header announces");
+    }
+    return;
+  }
+  requireBytes(path, held, voxelBytes, "the voxels");
+}
+
 // Reads the voxels into a double-precision scalar image, turning ITK's exceptions into IOError.
 template <typename TImage>
 typename TImage::Pointer readItk(const std::filesystem::path& path, itk::ImageIOBase* io)
@@ -221,9 +408,13 @@ typename TImage::Pointer readItk(const std::filesystem::path& path, itk::ImageIO
   {
     checkGzipComplete(path, static_cast<std::uint64_t>(io->GetImageSizeInBytes()));
   }
+  else
+  {
+    checkRawComplete(path, static_cast<std::uint64_t>(io->GetImageSizeInBytes()));
+  }
   using Reader = itk::ImageFileReader<TImage>;
   auto reader = Reader::New();
-  reader->SetFileName(path.string());
+  reader->SetFileName(itkName(path));
   reader->SetImageIO(io);
   try
   {

@@ -300,3 +300,35 @@ TEST(ImageIO, DisagreeingNiftiTransformsAreReported)
     EXPECT_NE(jhu.find("Gravida reads the qform"), std::string::npos) << jhu;
   }
 }
+
+TEST(ImageIO, ANiftiGzBesideAnUncompressedNamesakeIsReadFromItself)
+{
+  // ITK's NIfTI library, asked for X.nii.gz, reads the voxels of X.nii when that lies beside it
+  // (an atlas gunzipped next to a converted copy read as the other file's bytes). Each file is
+  // read from itself; the uncompressed one as well, and a second read of the same file too.
+  const fs::path dir = scratch("namesakes");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const ImageGeometry g = obliqueGeometry(true);
+  const LabelMap a = labelPattern(g, 9);
+  LabelMap b(g, 0);
+  for (std::size_t i = 0; i < b.data.size(); ++i)
+  {
+    b.data[i] = static_cast<LabelValue>(20 + i % 7);
+  }
+  writeLabelMap(dir / "map.nii.gz", a);
+  writeLabelMap(dir / "map.nii", b);
+  EXPECT_EQ(readLabelMap(dir / "map.nii.gz").data, a.data);
+  EXPECT_EQ(readLabelMap(dir / "map.nii").data, b.data);
+  EXPECT_EQ(readLabelMap(dir / "map.nii.gz").data, a.data);
+  IntensityImage ia(g), ib(g);
+  for (std::size_t i = 0; i < ia.data.size(); ++i)
+  {
+    ia.data[i] = static_cast<float>(i % 50) - 10.0f;
+    ib.data[i] = 1000.0f;
+  }
+  writeIntensityImage(dir / "t1.nii.gz", ia);
+  writeIntensityImage(dir / "t1.nii", ib);
+  EXPECT_EQ(readIntensityImage(dir / "t1.nii.gz").data, ia.data);
+  EXPECT_EQ(readIntensityImage(dir / "t1.nii").data, ib.data);
+}

@@ -18,6 +18,15 @@ nrrd "$tmp/big.nrrd" uint8 "32 32 32" "(1,0,0) (0,1,0) (0,0,1)"
 head -c 32768 /dev/urandom >> "$tmp/big.nrrd"
 "$G" convert "$tmp/big.nrrd" "$tmp/big.nii.gz"
 head -c $(( $(stat -c %s "$tmp/big.nii.gz") / 2 )) "$tmp/big.nii.gz" > truncated.nii.gz
+nrrd "$tmp/small.nrrd" uint8 "16 16 16" "(1,0,0) (0,1,0) (0,0,1)"
+head -c 4096 /dev/urandom >> "$tmp/small.nrrd"
+"$G" convert "$tmp/small.nrrd" "$tmp/small.nii"
+"$G" convert "$tmp/small.nrrd" "$tmp/small.mha"
+head -c $(( $(stat -c %s "$tmp/small.nii") / 2 )) "$tmp/small.nii" > truncated.nii
+head -c $(( $(stat -c %s "$tmp/small.mha") / 2 )) "$tmp/small.mha" > truncated.mha
+printf 'ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementSpacing = 1 1 1\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n' > truncated_raw.mha
+head -c 100 /dev/zero >> truncated_raw.mha
+printf 'ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementSpacing = 1 1 1\nElementType = MET_UCHAR\nElementDataFile = missing_data.raw\n' > missing_data.mhd
 nrrd truncated.nrrd uint8 "8 8 8" "(1,0,0) (0,1,0) (0,0,1)"; head -c 100 /dev/zero >> truncated.nrrd
 nrrd rgb.nrrd uint8 "3 4 4 4" "none (1,0,0) (0,1,0) (0,0,1)" 4 "kinds: RGB-color domain domain domain\n"
 head -c 192 /dev/zero >> rgb.nrrd
