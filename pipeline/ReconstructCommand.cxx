@@ -231,7 +231,7 @@ void runReconstructJob(const ReconstructJob& job,
     {
       log << "       warning: " << w << "\n";
     }
-    if (!table.find(s.label))
+    if (!table.empty() && !table.find(s.label))
     {
       log << "       warning: label " << s.label << " is not in the label table\n";
     }

@@ -248,6 +248,7 @@ TEST(Cli, ReconstructWritesClosedMeshesAndAReport)
   const fs::path planar = scratch("recon8plane");
   const CliRun rp = gravidaRun("reconstruct " + (ph / "labels.nii.gz").string() + " --only 6 --fit plane -o " + planar.string());
   ASSERT_EQ(rp.code, 0) << rp.err;
+  EXPECT_NE(rp.out.find("warning: label 300 is not in the label table"), std::string::npos) << rp.out;
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(planar / "report.json"))["fit"], "plane");
   EXPECT_TRUE(computeMeshProperties(readMesh(planar / "fetal_body.vtp")).closed);
   // The faster filtering (docs/reconstruction.md): one Plane Fit pass, the raw normals kept; said
@@ -343,6 +344,7 @@ TEST(Cli, ReconstructReportsHardLabelMaps)
   EXPECT_TRUE(report["label_table"].is_null());
   EXPECT_FALSE(fs::exists(out / "labels.txt"));
   EXPECT_NE(r.out.find("warning: no label table for many-labels.nrrd"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("is not in the label table"), std::string::npos) << r.out; // said once
   auto warned = [](const nlohmann::json& t, const std::string& what)
   {
     for (const auto& w : t["warnings"])
@@ -366,6 +368,7 @@ TEST(Cli, ReconstructReportsHardLabelMaps)
   const CliRun rp = gravidaRun("reconstruct " + manyMap.string() + " --labels " + partial.string() +
     " --only 1 300 --method slicer -o " + outPartial.string());
   ASSERT_EQ(rp.code, 0) << rp.err;
+  EXPECT_NE(rp.out.find("warning: label 300 is not in the label table"), std::string::npos) << rp.out;
   const auto reportPartial = nlohmann::json::parse(std::ifstream(outPartial / "report.json"));
   ASSERT_EQ(reportPartial["tissues"].size(), 2u);
   EXPECT_EQ(reportPartial["tissues"][0]["name"], "first");
