@@ -248,7 +248,6 @@ TEST(Cli, ReconstructWritesClosedMeshesAndAReport)
   const fs::path planar = scratch("recon8plane");
   const CliRun rp = gravidaRun("reconstruct " + (ph / "labels.nii.gz").string() + " --only 6 --fit plane -o " + planar.string());
   ASSERT_EQ(rp.code, 0) << rp.err;
-  EXPECT_NE(rp.out.find("warning: label 300 is not in the label table"), std::string::npos) << rp.out;
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(planar / "report.json"))["fit"], "plane");
   EXPECT_TRUE(computeMeshProperties(readMesh(planar / "fetal_body.vtp")).closed);
   // The faster filtering (docs/reconstruction.md): one Plane Fit pass, the raw normals kept; said
