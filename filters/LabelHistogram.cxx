@@ -1,6 +1,7 @@
 #include "LabelHistogram.h"
 
 #include <cmath>
+#include <algorithm>
 #include <sstream>
 
 namespace gravida
@@ -73,6 +74,32 @@ std::string intensityImageReason(const LabelMap& labels, const std::string& sour
     << " % of neighbouring voxels, where a segmentation's labels hold over most of them (9-20 % "
        "differ on real atlases); give the label map (segmentation) of the image instead";
   return s.str();
+}
+
+std::optional<LabelMap> asLabelMap(const IntensityImage& image, const std::string& source, std::string* why)
+{
+  if (why)
+  {
+    why->clear();
+  }
+  for (const float v : image.data)
+  {
+    if (!(v >= 0 && v <= 65535 && v == std::floor(v)))
+    {
+      return std::nullopt;
+    }
+  }
+  LabelMap map(image.geometry);
+  std::transform(image.data.begin(), image.data.end(), map.data.begin(), [](float v) { return static_cast<LabelValue>(v); });
+  if (std::string reason = intensityImageReason(map, source); !reason.empty())
+  {
+    if (why)
+    {
+      *why = std::move(reason);
+    }
+    return std::nullopt;
+  }
+  return map;
 }
 
 } // namespace gravida

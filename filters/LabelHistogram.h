@@ -3,6 +3,7 @@
 
 #include "ImageVolume.h"
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,5 +28,11 @@ constexpr double IntensityImageDisagreement = 0.6;
 /// may be one: more than 16 values and more than IntensityImageDisagreement of its neighbours
 /// differing.
 std::string intensityImageReason(const LabelMap& labels, const std::string& source);
+
+/// `image` as a label map when it is one, whatever its voxel type (tools write segmentations as
+/// float too): every value a whole number 0..65535 and no intensityImageReason. Otherwise none;
+/// `why`, when given, gets intensityImageReason's sentence (empty when some value is not a whole
+/// number in range). gravida info and the workstation tell a label map from an image so.
+std::optional<LabelMap> asLabelMap(const IntensityImage& image, const std::string& source, std::string* why = nullptr);
 
 } // namespace gravida

@@ -234,32 +234,20 @@ SceneObjectPtr imageOrLabelObject(const fs::path& file,
     return labelObject(file, group, name);
   }
   const ImageInfo info = readImageInfo(file);
-  if (info.componentType == "float" || info.componentType == "double" || info.components != 1)
+  if (info.components != 1)
   {
     return imageObject(file, group, name);
   }
   auto image = std::make_shared<IntensityImage>(readIntensityImage(file));
-  bool whole = true;
-  for (float v : image->data)
-  {
-    if (v < 0 || v > 65535 || v != std::floor(v))
-    {
-      whole = false;
-      break;
-    }
-  }
+  // Whole numbers 0..65535, of any voxel type (a segmentation written as float): a label map
+  // unless its values change between most neighbours, as an image's do (the 249 grey values of
+  // ch2's T1; an atlas of 116 or 384 labels is a map).
   std::shared_ptr<LabelMap> map;
-  if (whole)
+  if (auto m = asLabelMap(*image, file.string()))
   {
-    // Whole numbers: a label map unless its values change between most neighbours, as an
-    // image's do (the 249 grey values of ch2's T1; an atlas of 116 or 384 labels is a map).
-    map = std::make_shared<LabelMap>(image->geometry);
-    std::transform(image->data.begin(),
-      image->data.end(),
-      map->data.begin(),
-      [](float v) { return LabelValue(v); });
-    whole = intensityImageReason(*map, file.string()).empty();
+    map = std::make_shared<LabelMap>(std::move(*m));
   }
+  const bool whole = map != nullptr;
   auto o = std::make_shared<SceneObject>();
   o->name = name;
   o->group = group;

@@ -62,8 +62,6 @@ void printImage(const std::filesystem::path& file, std::ostream& out,
     row(out, "warning", w);
   }
 
-  const bool integer = info.componentType.find("float") == std::string::npos &&
-    info.componentType.find("double") == std::string::npos;
   const bool seg = compoundExtension(file) == ".seg.nrrd";
   LabelTable embedded;
   LabelMap labels;
@@ -74,22 +72,17 @@ void printImage(const std::filesystem::path& file, std::ostream& out,
   else
   {
     // An image unless it holds whole numbers 0..65535 that mostly agree with their neighbours
-    // (intensityImageReason): a float image, a CT in signed Hounsfield units, a T1 of 0-255, as
-    // the workstation reads them and gravida reconstruct refuses them.
+    // (asLabelMap), whatever its voxel type: a float image of fractions, a CT in signed
+    // Hounsfield units, a T1 of 0-255, as the workstation reads them and gravida reconstruct
+    // refuses them; a segmentation written as float is a label map.
     const IntensityImage img = readIntensityImage(file);
-    bool whole = integer;
-    for (std::size_t i = 0; whole && i < img.data.size(); ++i)
-    {
-      whole = img.data[i] >= 0 && img.data[i] <= 65535;
-    }
     std::string why;
-    if (whole)
+    auto map = asLabelMap(img, file.filename().string(), &why);
+    if (map)
     {
-      labels = LabelMap(img.geometry);
-      std::transform(img.data.begin(), img.data.end(), labels.data.begin(), [](float v) { return LabelValue(v); });
-      why = intensityImageReason(labels, file.filename().string());
+      labels = std::move(*map);
     }
-    if (!whole || !why.empty())
+    else
     {
       const auto [mn, mx] = std::minmax_element(img.data.begin(), img.data.end());
       double sum = 0;

@@ -158,3 +158,43 @@ TEST(LabelHistogram, NeighbourDisagreementTellsALabelMapFromAnImage)
   EXPECT_EQ(neighbourDisagreement(checker), 1.0);
   EXPECT_TRUE(intensityImageReason(checker, "checker.nrrd").empty());
 }
+
+TEST(LabelHistogram, AnImageOfWholeNumbersThatHoldOverNeighboursIsALabelMap)
+{
+  // Any voxel type: whole numbers 0..65535 whose values hold over most neighbours are a label
+  // map (a segmentation written as float); a fraction, a negative value or values that change
+  // from voxel to voxel make an image, the last with intensityImageReason's sentence.
+  ImageGeometry g;
+  g.size = { 20, 20, 20 };
+  IntensityImage img(g, 0.0f);
+  for (int k = 5; k < 15; ++k)
+    for (int j = 5; j < 15; ++j)
+      for (int i = 5; i < 15; ++i)
+        img.at(i, j, k) = i < 10 ? 3.0f : 40000.0f;
+  std::string why = "stale";
+  const auto map = asLabelMap(img, "seg.nii", &why);
+  ASSERT_TRUE(map.has_value());
+  EXPECT_TRUE(why.empty());
+  EXPECT_EQ(map->at(6, 6, 6), 3);
+  EXPECT_EQ(map->at(12, 6, 6), 40000);
+  EXPECT_EQ(map->at(0, 0, 0), 0);
+  IntensityImage fraction = img;
+  fraction.at(7, 7, 7) = 3.25f;
+  EXPECT_FALSE(asLabelMap(fraction, "f.nii", &why).has_value());
+  EXPECT_TRUE(why.empty());
+  IntensityImage negative = img;
+  negative.at(0, 0, 0) = -1.0f;
+  EXPECT_FALSE(asLabelMap(negative, "n.nii").has_value());
+  IntensityImage big = img;
+  big.at(0, 0, 0) = 65536.0f;
+  EXPECT_FALSE(asLabelMap(big, "b.nii").has_value());
+  IntensityImage noise(g, 0.0f);
+  std::mt19937 rng(3);
+  for (auto& v : noise.data)
+  {
+    v = static_cast<float>(1 + rng() % 200);
+  }
+  EXPECT_FALSE(asLabelMap(noise, "t1.nii", &why).has_value());
+  EXPECT_NE(why.find("t1.nii: looks like an intensity image"), std::string::npos) << why;
+}
+

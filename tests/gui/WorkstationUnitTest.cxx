@@ -253,6 +253,22 @@ TEST(DataLoader, APhantomFolderAndSingleFiles)
   ASSERT_EQ(whole.objects.size(), 2u);
   EXPECT_EQ(whole.objects[0]->kind, ObjectKind::Labels);
   EXPECT_EQ(whole.objects[1]->kind, ObjectKind::Image);
+  // The same atlas written as float (as FSL and others write segmentations): still a map; with
+  // fractions among its values, an image.
+  IntensityImage floatAtlas(p.grid, 0.0f), fractions(p.grid, 0.0f);
+  for (std::size_t v = 0; v < atlas.data.size(); ++v)
+  {
+    floatAtlas.data[v] = static_cast<float>(atlas.data[v]);
+    fractions.data[v] = static_cast<float>(atlas.data[v]) + 0.5f;
+  }
+  writeIntensityImage(scratch("atlas-float.nrrd"), floatAtlas);
+  writeIntensityImage(scratch("fractions.nrrd"), fractions);
+  const LoadedData floats = loadPaths({ scratch("atlas-float.nrrd"), scratch("fractions.nrrd") });
+  ASSERT_EQ(floats.objects.size(), 2u);
+  EXPECT_EQ(floats.objects[0]->kind, ObjectKind::Labels);
+  ASSERT_TRUE(floats.objects[0]->labels);
+  EXPECT_EQ(floats.objects[0]->labels->data, atlas.data);
+  EXPECT_EQ(floats.objects[1]->kind, ObjectKind::Image);
 
   // A file that cannot be read: its name in the sentence.
   try

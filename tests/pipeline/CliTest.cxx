@@ -100,6 +100,33 @@ TEST(Cli, InfoTellsAnImageFromALabelMapAndNamesLabelsAsReconstructDoes)
   const CliRun hounsfield = gravidaRun("info " + ct.string());
   ASSERT_EQ(hounsfield.code, 0) << hounsfield.err;
   EXPECT_NE(hounsfield.out.find("-1000 .. 40, mean -480"), std::string::npos) << hounsfield.out;
+  // A segmentation written as float (whole numbers 0, 2, 7): a label map, as reconstruct reads
+  // it; the same with a fraction among them: an image.
+  for (const float other : { 7.0f, 7.5f })
+  {
+    const fs::path floats = scratch(other == 7.0f ? "info-float-labels.nrrd" : "info-float-image.nrrd");
+    {
+      std::ofstream f(floats, std::ios::binary);
+      f << "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 3 2\nspacings: 1 1 2\nencoding: raw\nendian: little\n\n";
+      for (int i = 0; i < 24; ++i)
+      {
+        const float v = i < 8 ? 0.0f : i < 16 ? 2.0f : other;
+        f.write(reinterpret_cast<const char*>(&v), sizeof v);
+      }
+    }
+    const CliRun r = gravidaRun("info " + floats.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    if (other == 7.0f)
+    {
+      EXPECT_NE(r.out.find("2 present"), std::string::npos) << r.out;
+      EXPECT_EQ(r.out.find("intensities"), std::string::npos) << r.out;
+    }
+    else
+    {
+      EXPECT_NE(r.out.find("intensities     0 .. 7.5"), std::string::npos) << r.out;
+      EXPECT_EQ(r.out.find("present"), std::string::npos) << r.out;
+    }
+  }
   const fs::path dir = scratch("info-atlas");
   fs::remove_all(dir);
   fs::create_directories(dir);
