@@ -68,6 +68,12 @@ const LabelEntry* LabelTable::findByName(const std::string& name) const
   return nullptr;
 }
 
+std::array<int, 3> LabelTable::colourOf(LabelValue value) const
+{
+  const LabelEntry* e = find(value);
+  return e ? e->rgb : distinctColour(value);
+}
+
 std::string LabelTable::nameOf(LabelValue value) const
 {
   const LabelEntry* e = find(value);

@@ -39,6 +39,8 @@ public:
   /// Case-insensitive; spaces and underscores are treated alike.
   const LabelEntry* findByName(const std::string& name) const;
   std::string nameOf(LabelValue value) const; ///< "label N" when absent
+  /// The entry's colour; distinctColour(value) when absent (as the workstation draws it).
+  std::array<int, 3> colourOf(LabelValue value) const;
   /// The colour of a tissue or label by its name: the entry's; for "label N" (nameOf's name of a
   /// value no table names, "label_N" as gravida reconstruct's file stem), distinctColour(N), as
   /// the workstation draws it; none for other names.

@@ -161,8 +161,7 @@ void renderSlice(const IntensityImage* image, const LabelVolume* labels, const L
         const LabelValue l = labels->at(idx[0], idx[1], idx[2]);
         if (l != 0)
         {
-          const LabelEntry* e = table.find(l);
-          const std::array<int, 3> col = e ? e->rgb : std::array<int, 3>{ { 255, 0, 255 } };
+          const std::array<int, 3> col = table.colourOf(l);
           const bool edge = labelAt(idx[u] - 1, idx[v]) != l || labelAt(idx[u] + 1, idx[v]) != l ||
             labelAt(idx[u], idx[v] - 1) != l || labelAt(idx[u], idx[v] + 1) != l;
           const double a = image ? (edge ? 0.9 : opacity) : 1.0;
@@ -228,8 +227,7 @@ void renderSlice(const IntensityImage* image, const LabelVolume* labels, const L
     }
     for (std::size_t r = 0; r < legend->size(); ++r)
     {
-      const LabelEntry* e = table.find((*legend)[r].first);
-      const std::array<int, 3> col = e ? e->rgb : std::array<int, 3>{ { 255, 0, 255 } };
+      const std::array<int, 3> col = table.colourOf((*legend)[r].first);
       const int top = H + pad + row * int(r); // from the top
       for (int y = top + 3; y < top + row - 3; ++y)
       {

@@ -462,6 +462,28 @@ TEST(Cli, SnapshotWritesAPictureAtTrueAspect)
   EXPECT_EQ(swapped.code, 1);
   EXPECT_NE(swapped.err.find("looks like an intensity image"), std::string::npos) << swapped.err;
   EXPECT_FALSE(fs::exists(never));
+  // A map without a table, numbered beyond Gravida's tissues: each label in its own distinct
+  // colour (they were all magenta), the colour the workstation gives it.
+  LabelMap atlas(small, 0);
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i)
+      atlas.at(i, j, 5) = static_cast<LabelValue>(i < 10 ? 30 : 31);
+  const fs::path atlasFile = scratch("snap-atlas.nrrd"), atlasPng = scratch("snap-atlas.png");
+  writeLabelMap(atlasFile, atlas);
+  const CliRun a = gravidaRun("snapshot --labels " + atlasFile.string() + " --index 5 -o " + atlasPng.string());
+  ASSERT_EQ(a.code, 0) << a.err;
+  reader->SetFileName(atlasPng.string().c_str());
+  reader->Update();
+  vtkImageData* pic = reader->GetOutput();
+  for (const auto& [x, value] : { std::pair<int, LabelValue>{ 4, 30 }, { 15, 31 } })
+  {
+    const std::array<int, 3> want = distinctColour(value);
+    for (int c = 0; c < 3; ++c)
+    {
+      // The middle row of the picture, inside the label (not on its outline).
+      EXPECT_NEAR(pic->GetScalarComponentAsDouble(x, 10, 0, c), want[c], 1.0) << "label " << value << " channel " << c;
+    }
+  }
 }
 
 TEST(Cli, RenderDrawsTheMeshInTheMiddleOfTheView)
