@@ -55,6 +55,52 @@ const LabelEntry* LabelTable::find(LabelValue value) const
   return it != Entries.end() && it->value == value ? &*it : nullptr;
 }
 
+std::vector<const LabelEntry*> LabelTable::findByWords(const std::string& words) const
+{
+  // Words: runs of letters and digits, lower case ("(cres)" is "cres").
+  auto split = [](const std::string& text)
+  {
+    std::vector<std::string> out(1);
+    for (const char c : text)
+    {
+      if (std::isalnum(static_cast<unsigned char>(c)))
+      {
+        out.back().push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+      }
+      else if (!out.back().empty())
+      {
+        out.emplace_back();
+      }
+    }
+    if (out.back().empty())
+    {
+      out.pop_back();
+    }
+    return out;
+  };
+  const std::vector<std::string> asked = split(words);
+  std::vector<const LabelEntry*> found;
+  if (asked.empty())
+  {
+    return found;
+  }
+  for (const auto& e : Entries)
+  {
+    const std::vector<std::string> has = split(e.name);
+    // Each word asked begins a word of the name; a single letter ("R", "L") is a whole word.
+    const bool all = std::all_of(asked.begin(), asked.end(), [&has](const std::string& w) {
+      return std::any_of(has.begin(), has.end(), [&w](const std::string& h) {
+        return w.size() == 1 ? h == w : h.compare(0, w.size(), w) == 0;
+      });
+    });
+    if (all)
+    {
+      found.push_back(&e);
+    }
+  }
+  return found;
+}
+
 const LabelEntry* LabelTable::findByName(const std::string& name) const
 {
   const std::string key = normalizedName(name);

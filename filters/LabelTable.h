@@ -38,6 +38,10 @@ public:
   const LabelEntry* find(LabelValue value) const;
   /// Case-insensitive; spaces and underscores are treated alike.
   const LabelEntry* findByName(const std::string& name) const;
+  /// The entries whose names hold every word of `words` (each the start of one of the name's
+  /// words, case aside; a single letter a whole word), in value order: the candidates for a
+  /// name a user spelt in part ("genu", "fornix R", "corona rad").
+  std::vector<const LabelEntry*> findByWords(const std::string& words) const;
   std::string nameOf(LabelValue value) const; ///< "label N" when absent
   /// The entry's colour; distinctColour(value) when absent (as the workstation draws it).
   std::array<int, 3> colourOf(LabelValue value) const;

@@ -61,7 +61,25 @@ void runReconstructJob(const ReconstructJob& job,
     }
     else
     {
-      throw std::invalid_argument("no label is named '" + item + "' in the label table");
+      const std::string from = names.table.empty()
+        ? std::string(": the map has no label table (each label is 'label N'; give --labels TABLE)")
+        : names.source.empty() ? std::string(" in Gravida's tissue table")
+                               : " in the label table " + names.source.filename().string();
+      std::string say = "no label is named '" + item + "'" + from;
+      const auto near = table.findByWords(item);
+      if (!near.empty())
+      {
+        say += "; labels whose names hold those words:";
+        for (std::size_t n = 0; n < std::min<std::size_t>(near.size(), 8); ++n)
+        {
+          say += (n ? ", " : " ") + std::to_string(near[n]->value) + " '" + near[n]->name + "'";
+        }
+        if (near.size() > 8)
+        {
+          say += " and " + std::to_string(near.size() - 8) + " more";
+        }
+      }
+      throw std::invalid_argument(say + " (--only takes a label's value or its whole name)");
     }
   }
   requireOutputFolder(job.outputFolder);

@@ -79,6 +79,21 @@ TEST(LabelTableIO, MricronAtlasNamesBesideTheAtlasAreItsTable)
   EXPECT_EQ(t.nameOf(48), "Tapetum L");
   EXPECT_EQ(t.entries().size(), 49u); // 0 (unclassified) and the 48 tracts
   EXPECT_NE(t.find(3)->rgb, t.find(4)->rgb);
+  // A name spelt in part: the labels whose names hold its words (each the start of a word, a
+  // single letter a whole word), as reconstruct's --only offers them.
+  auto values = [&t](const std::string& words)
+  {
+    std::vector<int> v;
+    for (const LabelEntry* e : t.findByWords(words))
+      v.push_back(e->value);
+    return v;
+  };
+  EXPECT_EQ(values("genu"), std::vector<int>{ 3 });
+  EXPECT_EQ(values("Fornix R"), std::vector<int>{ 39 }); // not 40 (L), nor 6 (no word R)
+  EXPECT_EQ(values("cres"), (std::vector<int>{ 39, 40 })); // "(cres)"
+  EXPECT_EQ(values("corona rad"), (std::vector<int>{ 23, 24, 25, 26, 27, 28 }));
+  EXPECT_TRUE(values("banana").empty());
+  EXPECT_TRUE(values(" _ ").empty());
   // A table written beside a map as labels.txt comes first; none beside: none.
   const std::filesystem::path dir = gravida::testing::scratchPath("labeltable", "beside");
   std::filesystem::create_directories(dir);

@@ -386,6 +386,18 @@ TEST(Cli, ReconstructReportsHardLabelMaps)
   EXPECT_FALSE(warned(last, "is not in the label table"));
   EXPECT_FALSE(warned(last, "touches the image border"));
   EXPECT_TRUE(fs::exists(out / last["file"].get<std::string>()));
+  // A name spelt in part: the error offers the labels whose names hold its words; no folder.
+  const fs::path neverOut = scratch("recon-never");
+  fs::remove_all(neverOut);
+  std::ofstream(scratch("many-labels-named.txt")) << "1 Anterior_corona_radiata_R\n2 Anterior_corona_radiata_L\n3 Genu\n";
+  const CliRun partly = gravidaRun("reconstruct " + manyMap.string() + " --labels " +
+    scratch("many-labels-named.txt").string() + " --only 'corona R' --method slicer -o " + neverOut.string());
+  EXPECT_EQ(partly.code, 1);
+  EXPECT_NE(partly.err.find("no label is named 'corona R' in the label table many-labels-named.txt; labels whose "
+                            "names hold those words: 1 'Anterior corona radiata R'"),
+    std::string::npos)
+    << partly.err;
+  EXPECT_FALSE(fs::exists(neverOut));
   // A table given that misses a label: that label's own warning.
   const fs::path partial = scratch("many-labels-partial.txt");
   std::ofstream(partial) << "1 first\n";
