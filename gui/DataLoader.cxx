@@ -623,12 +623,30 @@ LoadedData loadPaths(const std::vector<fs::path>& paths, const ProgressCallback&
 {
   LoadPlan plan;
   std::vector<fs::path> modelFolders;
-  for (const auto& path : paths)
+  for (const auto& given : paths)
   {
+    fs::path path = given;
     std::error_code ec;
     if (!fs::exists(path, ec))
     {
       throw IOError(path, "no such file or folder");
+    }
+    // A gravida build output (docs/scene.md): the model it built, as its voxel model
+    // (voxelize/, which brings the model it was made from, both in the woman's space) or else its
+    // model/; each stage's folder beside them opens on its own.
+    if (fs::is_directory(path, ec) && fs::exists(path / "build.json", ec))
+    {
+      const bool voxels = isVoxelFolder(path / "voxelize");
+      const fs::path inner = voxels ? path / "voxelize" : path / "model";
+      if (!voxels && !isModelFolder(inner))
+      {
+        throw IOError(path, "is a gravida build output without a voxelize/ or model/ folder (did the build finish?)");
+      }
+      plan.Notes.push_back(path.filename().string() + " is a gravida build output: its " +
+        (voxels ? "voxel model (voxelize/) and the model it was made from are"
+                : "model (model/) is") +
+        " opened; its stages' folders (phantom/, reconstruct/, embed/, ...) open on their own");
+      path = inner;
     }
     if (fs::is_directory(path, ec))
     {

@@ -432,16 +432,22 @@ std::vector<std::string> dicomSeriesFiles(const std::filesystem::path& folder, s
 {
   auto names = itk::GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(false);
-  names->SetDirectory(folder.string());
+  // A folder without a series is said below, in one sentence: not also by ITK's "No Series were
+  // found" warning on stderr.
+  const bool warnings = itk::Object::GetGlobalWarningDisplay();
+  itk::Object::GlobalWarningDisplayOff();
   std::vector<std::string> uids;
   try
   {
+    names->SetDirectory(folder.string());
     uids = names->GetSeriesUIDs();
   }
   catch (const itk::ExceptionObject& e)
   {
+    itk::Object::SetGlobalWarningDisplay(warnings);
     throw IOError(folder, "cannot be scanned for DICOM files: " + shortItkMessage(e));
   }
+  itk::Object::SetGlobalWarningDisplay(warnings);
   if (uids.empty())
   {
     throw IOError(folder, "holds no DICOM series");

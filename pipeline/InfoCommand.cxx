@@ -9,12 +9,16 @@
 #include "MeshIO.h"
 #include "VtkMeshConversion.h"
 
+#include <nlohmann/json.hpp>
+
 #include <vtkCellData.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <map>
 #include <iomanip>
 #include <ostream>
 
@@ -195,6 +199,139 @@ void printLabelTable(const std::filesystem::path& file, std::ostream& out)
         << e.rgb[1] << " " << std::setw(3) << e.rgb[2] << "  " << e.name << "\n";
   }
 }
+// A folder that is no DICOM series: what Gravida made it (by the file each stage leaves), and the
+// files it holds by kind; for gravida reconstruct's folder, its tissues from report.json.
+bool isGravidaFolder(const std::filesystem::path& dir)
+{
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+  {
+    const std::string ext = compoundExtension(e.path());
+    if (ext == ".dcm" || ext == ".ima")
+    {
+      return false;
+    }
+  }
+  for (const char* marker : { "report.json", "build.json", "phantom.json", "body.vtp", "tissues.csv", "labels.txt" })
+  {
+    if (std::filesystem::exists(dir / marker, ec))
+    {
+      return true;
+    }
+  }
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+  {
+    const FileKind k = fileKindOf(e.path());
+    if (e.is_regular_file() && (k == FileKind::Image || k == FileKind::Mesh))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+void printFolder(const std::filesystem::path& dir, std::ostream& out)
+{
+  std::error_code ec;
+  auto has = [&](const char* f) { return std::filesystem::exists(dir / f, ec); };
+  nlohmann::json report;
+  if (has("report.json"))
+  {
+    try
+    {
+      report = nlohmann::json::parse(std::ifstream(dir / "report.json"));
+    }
+    catch (const nlohmann::json::exception&)
+    {
+      report = nlohmann::json();
+    }
+  }
+  const bool reconstruction = report.is_object() && report.contains("tissues") && report.contains("method");
+  std::string kind = "folder";
+  if (has("build.json"))
+    kind = "folder: gravida build output (build.json; the model in model/)";
+  else if (has("phantom.json"))
+    kind = "folder: gravida phantom (phantom.json)";
+  else if (has("body.vtp"))
+    kind = std::string("folder: a model (body.vtp") + (has("fat.json") ? ", fat.json: gravida fat" : has("simulate.json") ? ", simulate.json: gravida simulate" : has("embed.json") ? ", embed.json: gravida embed" : "") + ")";
+  else if (has("tissues.csv"))
+    kind = "folder: a voxel model (gravida voxelize; tissues.csv)";
+  else if (reconstruction)
+    kind = "folder: gravida reconstruct output (report.json)";
+  row(out, "file", dir.string());
+  row(out, "kind", kind);
+  std::map<std::string, std::vector<std::string>> byKind;
+  std::vector<std::string> folders;
+  std::vector<std::filesystem::directory_entry> entries;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+  {
+    entries.push_back(e);
+  }
+  std::sort(entries.begin(), entries.end());
+  for (const auto& e : entries)
+  {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name[0] == '.')
+    {
+      continue; // a stage's cache or staging
+    }
+    if (e.is_directory(ec))
+    {
+      folders.push_back(name + "/");
+      continue;
+    }
+    switch (fileKindOf(e.path()))
+    {
+      case FileKind::Image: byKind["images"].push_back(name); break;
+      case FileKind::Mesh: byKind["meshes"].push_back(name); break;
+      case FileKind::Landmarks: byKind["landmarks"].push_back(name); break;
+      case FileKind::LabelTable:
+        // Any .txt reads as a table; only labels.txt and MRIcron's FILE.nii.txt are kept as one.
+        byKind[name == "labels.txt" || (name.size() > 8 && name.compare(name.size() - 8, 8, ".nii.txt") == 0)
+            ? "label tables" : "other files"].push_back(name);
+        break;
+      default: byKind["other files"].push_back(name); break;
+    }
+  }
+  auto list = [](const std::vector<std::string>& names)
+  {
+    std::string s = std::to_string(names.size()) + ":";
+    for (std::size_t i = 0; i < std::min<std::size_t>(names.size(), 6); ++i)
+    {
+      s += " " + names[i];
+    }
+    return names.size() > 6 ? s + " ..." : s;
+  };
+  for (const char* k : { "images", "meshes", "landmarks", "label tables", "other files" })
+  {
+    if (!byKind[k].empty())
+    {
+      row(out, k, list(byKind[k]));
+    }
+  }
+  if (!folders.empty())
+  {
+    row(out, "folders", list(folders));
+  }
+  if (reconstruction)
+  {
+    row(out, "input", report.value("input", std::string()));
+    row(out, "method", report.value("method", std::string()));
+    out << "  " << std::right << std::setw(6) << "label" << std::setw(11) << "triangles" << std::setw(12) << "mesh mL"
+        << std::setw(12) << "labels mL" << "  name\n";
+    for (const auto& t : report["tissues"])
+    {
+      out << "  " << std::right << std::setw(6) << t.value("label", 0) << std::setw(11) << t.value("triangles", 0)
+          << std::setw(12) << std::fixed << std::setprecision(2) << t.value("mesh_volume_mm3", 0.0) / 1000.0
+          << std::setw(12) << t.value("label_volume_mm3", 0.0) / 1000.0 << "  " << t.value("name", std::string())
+          << (t.value("closed", true) ? "" : "  (not closed)") << "\n";
+      out.unsetf(std::ios::floatfield);
+    }
+  }
+  const bool meshes = reconstruction || has("body.vtp");
+  row(out, "note", std::string("a folder, not a file: gravida info describes one of its files, gravida-workstation ") +
+      "opens the folder" + (meshes ? ", gravida check DIR -o OUT checks its meshes" : ""));
+}
 } // namespace
 
 void printFileInfo(const std::filesystem::path& file, std::ostream& out,
@@ -203,8 +340,15 @@ void printFileInfo(const std::filesystem::path& file, std::ostream& out,
   requireReadableFile(file, true);
   switch (fileKindOf(file))
   {
-    case FileKind::Image:
     case FileKind::DicomSeries:
+      if (isGravidaFolder(file))
+      {
+        printFolder(file, out);
+        return;
+      }
+      printImage(file, out, labelTable);
+      return;
+    case FileKind::Image:
       printImage(file, out, labelTable);
       return;
     case FileKind::Mesh:

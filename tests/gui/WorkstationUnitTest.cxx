@@ -434,6 +434,44 @@ TEST(DataLoader, AVoxelModelFolderWithItsTissuePropertiesAndItsModel)
   EXPECT_EQ(grids, 1);
   EXPECT_GE(meshes, 4) << "the body, the unit's tissues and the bone of the model folder";
 
+  // As a gravida build output holds them (build.json, model/, voxelize/): the build folder opens
+  // as its voxel model and that model, said in a note; without voxelize/, as its model.
+  {
+    const fs::path build = scratch("spheres-build");
+    fs::remove_all(build);
+    fs::create_directories(build);
+    std::ofstream(build / "build.json") << "{}";
+    writeModelFolder(build / "model", gravida::testing::sphericalModel());
+    VoxelizeJob inBuild = job;
+    inBuild.modelFolder = build / "model";
+    inBuild.outputFolder = build / "voxelize";
+    runVoxelizeJob(inBuild, log);
+    const LoadedData b = loadPaths({ build });
+    int buildGrids = 0, buildMeshes = 0;
+    for (const auto& o : b.objects)
+    {
+      buildGrids += o->kind == ObjectKind::Labels;
+      buildMeshes += o->kind == ObjectKind::Mesh;
+    }
+    EXPECT_EQ(buildGrids, 1);
+    EXPECT_EQ(buildMeshes, meshes);
+    ASSERT_FALSE(b.notes.empty());
+    EXPECT_NE(b.notes.back().find("spheres-build is a gravida build output: its voxel model (voxelize/)"),
+      std::string::npos)
+      << b.notes.back();
+    fs::remove_all(build / "voxelize");
+    const LoadedData m = loadPaths({ build });
+    int modelMeshes = 0;
+    for (const auto& o : m.objects)
+    {
+      EXPECT_NE(o->kind, ObjectKind::Labels);
+      modelMeshes += o->kind == ObjectKind::Mesh;
+    }
+    EXPECT_EQ(modelMeshes, meshes);
+    fs::remove_all(build / "model");
+    EXPECT_THROW(loadPaths({ build }), IOError);
+  }
+
   // Its model gone: the voxels alone, with a note.
   fs::remove_all(model);
   const LoadedData alone = loadPaths({ voxels });

@@ -146,6 +146,39 @@ TEST(Cli, InfoTellsAnImageFromALabelMapAndNamesLabelsAsReconstructDoes)
   EXPECT_EQ(named.out.find("no label table"), std::string::npos) << named.out;
 }
 
+TEST(Cli, InfoOnAFolderSaysWhatItHolds)
+{
+  // A reconstruct folder: its kind, its files by kind and its tissues from report.json (it was
+  // "holds no DICOM series" after ITK's warning); an empty folder: that sentence alone.
+  ImageGeometry g;
+  g.size = { 16, 14, 12 };
+  LabelMap map(g, 0);
+  for (int k = 3; k < 9; ++k)
+    for (int j = 3; j < 11; ++j)
+      for (int i = 3; i < 13; ++i)
+        map.at(i, j, k) = i < 8 ? 6 : 9;
+  const fs::path mapFile = scratch("info-folder-map.nrrd"), out = scratch("info-folder");
+  writeLabelMap(mapFile, map);
+  fs::remove_all(out);
+  ASSERT_EQ(gravidaRun("reconstruct " + mapFile.string() + " --method slicer -o " + out.string()).code, 0);
+  const CliRun r = gravidaRun("info " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("folder: gravida reconstruct output (report.json)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("meshes          2: fetal_body.vtp spine.vtp"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("other files     1: report.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("method          slicer"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fetal body"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" 0.24  spine"), std::string::npos) << r.out; // its labels: 5 x 8 x 6 voxels of 1 mm
+  EXPECT_EQ(r.err.find("No Series"), std::string::npos) << r.err;
+  const fs::path empty = scratch("info-empty-folder");
+  fs::remove_all(empty);
+  fs::create_directories(empty);
+  const CliRun e = gravidaRun("info " + empty.string());
+  EXPECT_EQ(e.code, 1);
+  EXPECT_NE(e.err.find("holds no DICOM series"), std::string::npos) << e.err;
+  EXPECT_EQ(e.err.find("No Series were found"), std::string::npos) << e.err;
+}
+
 TEST(Cli, UsageErrorsExitNonZero)
 {
   EXPECT_NE(gravidaRun("").code, 0);
