@@ -1131,6 +1131,7 @@ void writeLabelMap(const std::filesystem::path& path, const LabelMap& labels, co
       LabelEntry e;
       e.value = value;
       e.name = "label " + std::to_string(value);
+      e.rgb = distinctColour(value); // as the workstation draws a label no table names
       if (table && table->find(value))
       {
         e = *table->find(value);

@@ -3,6 +3,7 @@
 #include "FileFormat.h"
 #include "IOError.h"
 #include "ImageIO.h"
+#include "LabelHistogram.h"
 #include "LabelTableIO.h"
 #include "LandmarkIO.h"
 #include "MeshIO.h"
@@ -12,7 +13,7 @@
 namespace gravida
 {
 
-void convertFile(const std::filesystem::path& input, const std::filesystem::path& output,
+std::string convertFile(const std::filesystem::path& input, const std::filesystem::path& output,
   const std::optional<std::filesystem::path>& labelTable)
 {
   requireReadableFile(input, true);
@@ -40,23 +41,25 @@ void convertFile(const std::filesystem::path& input, const std::filesystem::path
       if (floating || out == FileKind::DicomSeries)
       {
         writeIntensityImage(output, readIntensityImage(input));
-        return;
+        return {};
       }
       LabelTable embedded;
       const LabelMap labels = readLabelMap(input, &embedded);
-      const LabelTable table = labelTable ? readLabelTable(*labelTable) : embedded.empty() ? defaultLabelTable() : embedded;
-      writeLabelMap(output, labels, &table);
-      return;
+      // The names reconstruct and the workstation would give it: an atlas's FILE.nii.txt beside it
+      // becomes the segments' names (JHU's 48 tracts were written as fetal tissues).
+      const LabelMapTable names = labelTableForMap(input, embedded, labelHistogram(labels), labelTable);
+      writeLabelMap(output, labels, &names.table);
+      return compoundExtension(output) == ".seg.nrrd" ? names.missing : std::string();
     }
     case FileKind::Mesh:
       writePolyData(output, readPolyData(input));
-      return;
+      return {};
     case FileKind::Landmarks:
       writeLandmarks(output, readLandmarks(input));
-      return;
+      return {};
     case FileKind::LabelTable:
       writeLabelTable(output, readLabelTable(input));
-      return;
+      return {};
     default:
       throw IOError(input, "is of a kind convert does not handle");
   }

@@ -564,7 +564,10 @@ int main(int argc, char** argv)
       std::optional<std::filesystem::path> table;
       if (!convTable.empty())
         table = convTable;
-      gravida::convertFile(convIn, convOut, table);
+      if (const std::string w = gravida::convertFile(convIn, convOut, table); !w.empty())
+      {
+        std::cerr << "warning: " << w << "\n";
+      }
     }
     else if (render->parsed())
     {

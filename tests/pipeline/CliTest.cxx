@@ -268,6 +268,40 @@ TEST(Cli, ConvertKeepsSegmentNames)
   EXPECT_EQ(a.data, b.data);
   EXPECT_TRUE(a.geometry.sameGrid(b.geometry));
   EXPECT_EQ(segments.find(4)->name, "amniotic fluid");
+  // An atlas with MRIcron's FILE.nii.txt beside it: the segments take those names (they took
+  // Gravida's fetal tissues'), and a value the table does not name its distinct colour (black).
+  const fs::path dir = scratch("convert-atlas");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ImageGeometry g;
+  g.size = { 8, 8, 8 };
+  LabelMap atlas(g, 0);
+  for (int i = 0; i < 8; ++i)
+  {
+    atlas.at(i, 2, 2) = 3;
+    atlas.at(i, 5, 5) = 40;
+  }
+  writeLabelMap(dir / "atlas.nii.gz", atlas);
+  std::ofstream(dir / "atlas.nii.txt") << "3\tGenu_of_corpus_callosum\n";
+  const fs::path atlasSeg = scratch("atlas.seg.nrrd");
+  const CliRun c = gravidaRun("convert " + (dir / "atlas.nii.gz").string() + " " + atlasSeg.string());
+  ASSERT_EQ(c.code, 0) << c.err;
+  LabelTable atlasSegments;
+  EXPECT_EQ(readLabelMap(atlasSeg, &atlasSegments).data, atlas.data);
+  ASSERT_NE(atlasSegments.find(3), nullptr);
+  EXPECT_EQ(atlasSegments.find(3)->name, "Genu of corpus callosum");
+  ASSERT_NE(atlasSegments.find(40), nullptr);
+  EXPECT_EQ(atlasSegments.find(40)->name, "label 40");
+  EXPECT_EQ(atlasSegments.find(40)->rgb, distinctColour(40));
+  EXPECT_TRUE(c.err.empty()) << c.err;
+  // Without the table: every label "label N" (40 is none of Gravida's tissues), and a warning.
+  fs::remove(dir / "atlas.nii.txt");
+  const CliRun bare = gravidaRun("convert " + (dir / "atlas.nii.gz").string() + " " + atlasSeg.string());
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  EXPECT_NE(bare.err.find("warning: no label table for atlas.nii.gz"), std::string::npos) << bare.err;
+  LabelTable bareSegments;
+  readLabelMap(atlasSeg, &bareSegments);
+  EXPECT_EQ(bareSegments.find(3)->name, "label 3");
   // Converting a bad file writes nothing.
   const fs::path never = scratch("never.nii.gz");
   EXPECT_EQ(gravidaRun("convert " + (fs::path(GRAVIDA_TEST_DATA) / "bad" / "truncated.nii.gz").string() + " " + never.string()).code, 1);
