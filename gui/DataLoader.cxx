@@ -430,25 +430,6 @@ std::vector<SceneObjectPtr> modelFolderObjects(const fs::path& dir)
 }
 
 /// A `gravida voxelize` output folder: its report says so.
-bool isVoxelFolder(const fs::path& dir)
-{
-  std::error_code ec;
-  if (!fs::exists(dir / "report.json", ec))
-  {
-    return false;
-  }
-  try
-  {
-    std::ifstream in(dir / "report.json");
-    const auto doc = nlohmann::json::parse(in);
-    return doc.value("generator", "") == "gravida voxelize";
-  }
-  catch (const std::exception&)
-  {
-    return false;
-  }
-}
-
 /// The tissue properties of a voxel model's tissues.csv, as the status bar shows them per label.
 std::map<LabelValue, std::string> voxelTissueDetails(const fs::path& csv, double frequency)
 {
@@ -552,11 +533,6 @@ void planVoxelFolder(LoadPlan& plan, const fs::path& dir, std::vector<fs::path>&
   }
 }
 
-bool isPhantomFolder(const fs::path& dir)
-{
-  std::error_code ec;
-  return fs::exists(dir / "labels.nii.gz", ec) || fs::exists(dir / "phantom.json", ec);
-}
 } // namespace
 
 std::string tissuePropertyDetail(const std::string& gabriel,
@@ -634,9 +610,9 @@ LoadedData loadPaths(const std::vector<fs::path>& paths, const ProgressCallback&
     // A gravida build output (docs/scene.md): the model it built, as its voxel model
     // (voxelize/, which brings the model it was made from, both in the woman's space) or else its
     // model/; each stage's folder beside them opens on its own.
-    if (fs::is_directory(path, ec) && fs::exists(path / "build.json", ec))
+    if (gravidaFolderKind(path) == GravidaFolder::Build)
     {
-      const bool voxels = isVoxelFolder(path / "voxelize");
+      const bool voxels = gravidaFolderKind(path / "voxelize") == GravidaFolder::VoxelModel;
       const fs::path inner = voxels ? path / "voxelize" : path / "model";
       if (!voxels && !isModelFolder(inner))
       {
@@ -650,25 +626,23 @@ LoadedData loadPaths(const std::vector<fs::path>& paths, const ProgressCallback&
     }
     if (fs::is_directory(path, ec))
     {
-      if (isModelFolder(path))
+      switch (gravidaFolderKind(path))
       {
+      case GravidaFolder::Model:
         modelFolders.push_back(path);
-      }
-      else if (isVoxelFolder(path))
-      {
+        break;
+      case GravidaFolder::VoxelModel:
         planVoxelFolder(plan, path, modelFolders);
-      }
-      else if (isPhantomFolder(path))
-      {
+        break;
+      case GravidaFolder::Phantom:
         planPhantomFolder(plan, path);
-      }
-      else if (fs::exists(path / "report.json", ec) || !meshFilesIn(path).empty())
-      {
+        break;
+      case GravidaFolder::Reconstruction:
         planReconstructFolder(plan, path);
-      }
-      else
-      {
+        break;
+      default: // a build output was replaced by its model above
         plan.add([path] { return imageObject(path, groupName(path), "DICOM series"); });
+        break;
       }
       continue;
     }

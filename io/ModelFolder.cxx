@@ -7,6 +7,8 @@
 #include "VolumeMeshIO.h"
 #include "VtkMeshConversion.h"
 
+#include <nlohmann/json.hpp>
+
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
@@ -17,6 +19,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <fstream>
 
 namespace gravida
 {
@@ -155,6 +158,48 @@ bool isModelFolder(const fs::path& folder)
   return fs::is_regular_file(folder / "body.vtp", ec) &&
     (fs::is_directory(folder / "ufu", ec) || fs::is_directory(folder / "skeleton", ec) ||
       fs::is_directory(folder / "fat", ec) || fs::is_regular_file(folder / "landmarks.mrk.json", ec));
+}
+
+GravidaFolder gravidaFolderKind(const fs::path& dir)
+{
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+  {
+    return GravidaFolder::None;
+  }
+  if (fs::exists(dir / "build.json", ec))
+  {
+    return GravidaFolder::Build;
+  }
+  if (isModelFolder(dir))
+  {
+    return GravidaFolder::Model;
+  }
+  const bool report = fs::is_regular_file(dir / "report.json", ec);
+  if (report)
+  {
+    try
+    {
+      std::ifstream in(dir / "report.json");
+      if (nlohmann::json::parse(in).value("generator", "") == "gravida voxelize")
+      {
+        return GravidaFolder::VoxelModel;
+      }
+    }
+    catch (const std::exception&)
+    {
+      // Not JSON: not a voxel model's report (the reader of the kind says what is wrong).
+    }
+  }
+  if (fs::exists(dir / "labels.nii.gz", ec) || fs::exists(dir / "phantom.json", ec))
+  {
+    return GravidaFolder::Phantom;
+  }
+  if (report || !meshFilesIn(dir).empty())
+  {
+    return GravidaFolder::Reconstruction;
+  }
+  return GravidaFolder::None;
 }
 
 WomanModel readModelFolder(const fs::path& folder, const ModelFolderReadOptions& options)

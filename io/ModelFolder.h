@@ -33,6 +33,20 @@ struct ModelFolderReadOptions
 /// landmarks.mrk.json beside it.
 bool isModelFolder(const std::filesystem::path& folder);
 
+/// The folders Gravida's stages write.
+enum class GravidaFolder
+{
+  None,           ///< none of these (a DICOM series, a folder of images)
+  Build,          ///< gravida build: build.json (the model in model/, each stage's folder)
+  Model,          ///< gravida embed, simulate, fat, body: isModelFolder
+  VoxelModel,     ///< gravida voxelize: report.json by "gravida voxelize"
+  Phantom,        ///< gravida phantom: labels.nii.gz or phantom.json
+  Reconstruction, ///< gravida reconstruct: report.json, or meshes alone
+};
+/// Which of Gravida's folders `dir` is, by the file each stage leaves, in the order above; the
+/// workstation opens each kind so and gravida info describes it so.
+GravidaFolder gravidaFolderKind(const std::filesystem::path& dir);
+
 /// Reads a model folder. Throws IOError naming the folder or the file when the folder is missing,
 /// body.vtp is missing or not a closed surface, a required part is absent, a UFU mesh is open, or
 /// a file cannot be read. Meshes of ufu/ and skeleton/ are read in file-name order.

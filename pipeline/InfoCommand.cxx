@@ -7,6 +7,7 @@
 #include "LabelTableIO.h"
 #include "LandmarkIO.h"
 #include "MeshIO.h"
+#include "ModelFolder.h"
 #include "VtkMeshConversion.h"
 
 #include <nlohmann/json.hpp>
@@ -199,11 +200,16 @@ void printLabelTable(const std::filesystem::path& file, std::ostream& out)
         << e.rgb[1] << " " << std::setw(3) << e.rgb[2] << "  " << e.name << "\n";
   }
 }
-// A folder that is no DICOM series: what Gravida made it (by the file each stage leaves), and the
-// files it holds by kind; for gravida reconstruct's folder, its tissues from report.json.
+// A folder that is no DICOM series: one of Gravida's (gravidaFolderKind), or a folder of images
+// or meshes without a .dcm file.
 bool isGravidaFolder(const std::filesystem::path& dir)
 {
+  if (gravidaFolderKind(dir) != GravidaFolder::None)
+  {
+    return true;
+  }
   std::error_code ec;
+  bool known = false;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
   {
     const std::string ext = compoundExtension(e.path());
@@ -211,25 +217,14 @@ bool isGravidaFolder(const std::filesystem::path& dir)
     {
       return false;
     }
-  }
-  for (const char* marker : { "report.json", "build.json", "phantom.json", "body.vtp", "tissues.csv", "labels.txt" })
-  {
-    if (std::filesystem::exists(dir / marker, ec))
-    {
-      return true;
-    }
-  }
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-  {
     const FileKind k = fileKindOf(e.path());
-    if (e.is_regular_file() && (k == FileKind::Image || k == FileKind::Mesh))
-    {
-      return true;
-    }
+    known = known || (e.is_regular_file() && (k == FileKind::Image || k == FileKind::Mesh));
   }
-  return false;
+  return known;
 }
 
+// What Gravida made the folder (by the file each stage leaves), the files it holds by kind, and
+// for gravida reconstruct's folder its tissues from report.json.
 void printFolder(const std::filesystem::path& dir, std::ostream& out)
 {
   std::error_code ec;
@@ -246,18 +241,32 @@ void printFolder(const std::filesystem::path& dir, std::ostream& out)
       report = nlohmann::json();
     }
   }
-  const bool reconstruction = report.is_object() && report.contains("tissues") && report.contains("method");
+  const GravidaFolder folder = gravidaFolderKind(dir);
+  const bool reconstruction = folder == GravidaFolder::Reconstruction && report.is_object() &&
+    report.contains("tissues") && report.contains("method");
   std::string kind = "folder";
-  if (has("build.json"))
-    kind = "folder: gravida build output (build.json; the model in model/)";
-  else if (has("phantom.json"))
-    kind = "folder: gravida phantom (phantom.json)";
-  else if (has("body.vtp"))
-    kind = std::string("folder: a model (body.vtp") + (has("fat.json") ? ", fat.json: gravida fat" : has("simulate.json") ? ", simulate.json: gravida simulate" : has("embed.json") ? ", embed.json: gravida embed" : "") + ")";
-  else if (has("tissues.csv"))
-    kind = "folder: a voxel model (gravida voxelize; tissues.csv)";
-  else if (reconstruction)
-    kind = "folder: gravida reconstruct output (report.json)";
+  switch (folder)
+  {
+    case GravidaFolder::Build:
+      kind = "folder: gravida build output (build.json; the model in model/)";
+      break;
+    case GravidaFolder::Model:
+      kind = std::string("folder: a model (body.vtp") +
+        (has("fat.json") ? ", fat.json: gravida fat" : has("simulate.json") ? ", simulate.json: gravida simulate"
+          : has("embed.json") ? ", embed.json: gravida embed" : "") + ")";
+      break;
+    case GravidaFolder::VoxelModel:
+      kind = "folder: a voxel model (gravida voxelize)";
+      break;
+    case GravidaFolder::Phantom:
+      kind = "folder: gravida phantom";
+      break;
+    case GravidaFolder::Reconstruction:
+      kind = reconstruction ? "folder: gravida reconstruct output (report.json)" : "folder of meshes";
+      break;
+    default:
+      break;
+  }
   row(out, "file", dir.string());
   row(out, "kind", kind);
   std::map<std::string, std::vector<std::string>> byKind;
@@ -328,7 +337,7 @@ void printFolder(const std::filesystem::path& dir, std::ostream& out)
       out.unsetf(std::ios::floatfield);
     }
   }
-  const bool meshes = reconstruction || has("body.vtp");
+  const bool meshes = folder == GravidaFolder::Reconstruction || folder == GravidaFolder::Model;
   row(out, "note", std::string("a folder, not a file: gravida info describes one of its files, gravida-workstation ") +
       "opens the folder" + (meshes ? ", gravida check DIR -o OUT checks its meshes" : ""));
 }
