@@ -2,6 +2,7 @@
 // radiological conventions, the slice picture's grey scale and overlay, and what the loader makes
 // of folders and files.
 #include "GuiTestSupport.h"
+#include "TwoBlocks.h"
 
 #include "DataLoader.h"
 #include "IOError.h"
@@ -293,13 +294,8 @@ TEST(DataLoader, AReconstructFolderKeepsTheNamesItWasMadeWith)
   fs::remove_all(tables);
   fs::create_directories(atlasDir);
   fs::create_directories(tables);
-  ImageGeometry g;
-  g.size = { 16, 14, 12 };
-  LabelMap map(g, 0);
-  for (int k = 3; k < 9; ++k)
-    for (int j = 3; j < 11; ++j)
-      for (int i = 3; i < 13; ++i)
-        map.at(i, j, k) = i < 8 ? 6 : 9;
+  const LabelMap map = gravida::testing::twoBlocks(6, 9);
+  const ImageGeometry& g = map.geometry;
   writeLabelMap(atlasDir / "atlas.nii.gz", map);
   std::ofstream(tables / "names.txt") << "6 Frontal_Pole\n9 Insular_Cortex\n";
   ReconstructJob job;

@@ -11,6 +11,7 @@
 
 #include "CliRun.h"
 #include "TestSupport.h"
+#include "TwoBlocks.h"
 
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -150,13 +151,7 @@ TEST(Cli, InfoOnAFolderSaysWhatItHolds)
 {
   // A reconstruct folder: its kind, its files by kind and its tissues from report.json (it was
   // "holds no DICOM series" after ITK's warning); an empty folder: that sentence alone.
-  ImageGeometry g;
-  g.size = { 16, 14, 12 };
-  LabelMap map(g, 0);
-  for (int k = 3; k < 9; ++k)
-    for (int j = 3; j < 11; ++j)
-      for (int i = 3; i < 13; ++i)
-        map.at(i, j, k) = i < 8 ? 6 : 9;
+  const LabelMap map = gravida::testing::twoBlocks(6, 9);
   const fs::path mapFile = scratch("info-folder-map.nrrd"), out = scratch("info-folder");
   writeLabelMap(mapFile, map);
   fs::remove_all(out);
