@@ -569,8 +569,8 @@ LabelTable labelTableFor(const fs::path& labelFile,
     {
       LabelEntry e;
       e.value = value;
-      e.name = "label " + std::to_string(value);
-      e.rgb = distinctColour(value);
+      e.name = table.nameOf(value);  // "label N"
+      e.rgb = table.colourOf(value); // distinctColour(N)
       table.set(e);
     }
   }
@@ -640,7 +640,7 @@ LoadedData loadPaths(const std::vector<fs::path>& paths, const ProgressCallback&
       case GravidaFolder::Reconstruction:
         planReconstructFolder(plan, path);
         break;
-      default: // a build output was replaced by its model above
+      default: // None: a DICOM series (a build output was replaced by its model above)
         plan.add([path] { return imageObject(path, groupName(path), "DICOM series"); });
         break;
       }

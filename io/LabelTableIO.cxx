@@ -1,7 +1,5 @@
 #include "LabelTableIO.h"
 
-#include <algorithm>
-
 #include "AtomicFile.h"
 #include "EmbeddedResources.h"
 #include "FileFormat.h"
